@@ -5,6 +5,7 @@ mod inspect;
 pub mod mass;
 mod motion;
 mod output;
+mod playback;
 mod posture_svg;
 mod record;
 mod replay;
@@ -77,6 +78,10 @@ pub enum Command {
     /// Play a motion (.mot/.sto/.csv) through a scene's model: every muscle's length and moment
     /// arms at every frame (CSV) and a Rerun recording.
     Motion(motion::MotionArgs),
+    /// Play a motion in forward dynamics (rapier) with foot–ground contact: per frame every
+    /// foot's contact force (N; a penalty force of the imposed motion, not a measured GRF) and
+    /// every muscle's length (CSV), optionally a Rerun recording.
+    Playback(playback::PlaybackArgs),
 }
 
 /// Runs one parsed command.
@@ -102,6 +107,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Mass(args) => mass::mass(&args),
         Command::Rom(args) => rom::rom(&args),
         Command::Motion(args) => motion::motion(&args),
+        Command::Playback(args) => playback::playback_command(&args),
     }
 }
 

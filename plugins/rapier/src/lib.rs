@@ -25,6 +25,12 @@
 //! joint damping (0.1 on angular DoFs) is removed. Coordinate couplers are not modelled: a
 //! dependent coordinate is frozen like a locked one.
 //!
+//! # Contact and playback
+//! [`RapierModel::add_contacts`] adds a level ground half-space and foot colliders, with the
+//! contact force per foot read back by [`foot_contact_forces`] ([`contact`]); [`fn@playback`]
+//! plays a motion with prescribed kinematics and spring-tied dynamic feet (module
+//! [`mod@crate::playback`]).
+//!
 //! # Loads
 //! [`AppliedLoads`] are ground-frame point forces and torques on bodies plus gravity. Muscles
 //! ([`muscle_point_forces`]) pull with F = a·Fmax as equal and opposite point forces at
@@ -59,8 +65,12 @@ use rapier3d_f64::pipeline::PhysicsWorld;
 #[cfg(doc)]
 use rapier3d_f64::dynamics::MultibodyJointSet;
 
+pub mod contact;
+pub mod playback;
 pub mod plugin;
 
+pub use contact::{ContactColliders, FootContact, FootShape, FootSpec, foot_contact_forces};
+pub use playback::{Playback, PlaybackFrame, PlaybackOptions, playback};
 pub use plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 
 /// Why a model could not be turned into a rapier multibody or replayed.
@@ -358,6 +368,36 @@ impl RapierModel {
         })
     }
 
+    /// Adds a level ground half-space y ≤ `ground_height` (m) and the colliders of `feet` (on
+    /// their tree bodies) with Coulomb `friction`; read the contact forces after a step with
+    /// [`foot_contact_forces`]. Errors name a foot whose body is not in the tree or whose shape
+    /// is degenerate.
+    pub fn add_contacts(
+        &mut self,
+        feet: &[FootSpec],
+        ground_height: f64,
+        friction: f64,
+    ) -> Result<ContactColliders, RapierError> {
+        let ground = contact::add_ground(&mut self.world, ground_height, friction);
+        let mut out = ContactColliders {
+            ground,
+            ground_height,
+            feet: Vec::new(),
+        };
+        for f in feet {
+            let h = *self
+                .bodies
+                .get(f.body)
+                .filter(|_| f.body > 0)
+                .ok_or_else(|| {
+                    RapierError::Spec(format!("foot '{}' is not a model body", f.name))
+                })?;
+            let colliders = contact::add_foot(&mut self.world, h, &f.name, &f.shapes, friction)?;
+            out.feet.push((f.name.clone(), colliders));
+        }
+        Ok(out)
+    }
+
     /// The engine's body tree of the model.
     pub fn tree(&self) -> &KinematicTree {
         &self.tree
@@ -527,6 +567,9 @@ pub struct Replay {
     pub max_rotational_drift_deg: f64,
     /// Largest |drift| of a translational coordinate, m.
     pub max_translational_drift_m: f64,
+    /// The replayed coordinates (model order, rad or m) at t = 0 and after every step: (t in s,
+    /// q), e.g. to show the replay on a `replay_time` timeline.
+    pub trajectory: Vec<(f64, Vec<f64>)>,
 }
 
 /// What is held during a replay: muscle forces, reserve generalised forces, the GRF and gravity
@@ -846,6 +889,8 @@ pub fn replay(
     let initial = rm.initial_accelerations(model, &actuation.loads(model, &paths, &qc));
     let dt = rm.world.integration_parameters.dt;
     let steps = (duration / dt).round().max(1.0) as usize;
+    let mut trajectory = Vec::with_capacity(steps + 1);
+    trajectory.push((0.0, qc.clone()));
     for s in 0..steps {
         if s > 0 {
             rm.set_loads(&actuation.loads(model, &paths, &qc));
@@ -855,6 +900,7 @@ pub fn replay(
         for (qk, r) in qc.iter_mut().zip(rates) {
             *qk += r * dt;
         }
+        trajectory.push(((s + 1) as f64 * dt, qc.clone()));
     }
     let drift: Vec<f64> = qc.iter().zip(&rm.q0).map(|(a, b)| a - b).collect();
     let max_of = |kind: CoordinateKind| {
@@ -870,5 +916,6 @@ pub fn replay(
         max_rotational_drift_deg: max_of(CoordinateKind::Rotational).to_degrees(),
         max_translational_drift_m: max_of(CoordinateKind::Translational),
         drift,
+        trajectory,
     })
 }

@@ -330,3 +330,34 @@ fn ostrich_replay_loads_balance_every_unlocked_coordinate() {
         bad.max_abs
     );
 }
+
+/// The replay's trajectory (for the `replay_time` recording): the pendulum released at θ0 under
+/// gravity alone follows θ(t) ≈ θ0 + ½·α·t² over 50 ms, α = −m g d sin θ0 / I_pivot, and its last
+/// sample is the reported drift.
+#[test]
+fn replay_trajectory_follows_the_released_pendulum() {
+    let model = pendulum();
+    let theta0 = 0.4;
+    let held = HeldActuation {
+        gravity: DVec3::new(0.0, -G, 0.0),
+        grf: None,
+        muscle_forces: vec![],
+        reserves: vec![],
+    };
+    let r = replay(&model, &[theta0], &held, 0.05, &no_limits(5e-4)).unwrap();
+    assert_eq!(r.trajectory.len(), 101);
+    let (t_end, q_end) = r.trajectory.last().unwrap();
+    assert!((t_end - 0.05).abs() < 1e-12);
+    assert!((q_end[0] - theta0 - r.drift[0]).abs() < 1e-12);
+    let alpha = -MASS * G * D * theta0.sin() / (I_COM + MASS * D * D);
+    let mut worst = 0.0_f64;
+    for (t, q) in &r.trajectory {
+        let expected = theta0 + 0.5 * alpha * t * t;
+        worst = worst.max((q[0] - expected).abs());
+    }
+    let scale = 0.5 * alpha.abs() * 0.05 * 0.05;
+    eprintln!(
+        "replay trajectory: max |θ − (θ0 + ½αt²)| = {worst:.2e} rad of a {scale:.2e} rad swing"
+    );
+    assert!(worst < 0.02 * scale, "{worst} vs swing {scale}");
+}
