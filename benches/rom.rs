@@ -7,6 +7,10 @@
 //! - `hip_ignore_within_30mm`: `--ignore-within 0.03` (4,107 viable poses; the collision-free
 //!   poses need a full traversal, the worst case per pose).
 //!
+//! It also prints one timed sweep of the ostrich knee (`knee`) on a 15° grid (8,125 poses) with
+//! the per-pose translation search (`--articular 0.01 --translations`, ±3 mm box), which runs
+//! tens of cost evaluations and collision tests per pose.
+//!
 //! `cargo bench --bench rom`. Criterion reports elements (poses) per second; the bench also
 //! prints one timed sweep of each next to the published rates: Boolean mesh checks in Maya
 //! ≈ 0.8 poses/s (derived from the MuSkeMo manual: Bishop et al. 2023's screw test, 5.7 poses/s,
@@ -53,7 +57,7 @@ fn rom(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(30));
     g.throughput(Throughput::Elements(grid.len() as u64));
     for (name, ignore) in [("hip_all_triangles", 0.0), ("hip_ignore_within_30mm", 0.03)] {
-        let joint = match prepare_joint(model, hip, ignore, None) {
+        let joint = match prepare_joint(model, hip, ignore, None, None) {
             Ok(p) => p.joint,
             Err(e) => panic!("{name}: {e:?}"),
         };
@@ -73,6 +77,26 @@ fn rom(c: &mut Criterion) {
         });
     }
     g.finish();
+
+    let knee = model
+        .joints
+        .iter()
+        .find(|j| j.name == "knee")
+        .expect("knee");
+    let joint = match prepare_joint(model, knee, 0.0, Some(0.01), Some(0.003)) {
+        Ok(p) => p.joint,
+        Err(e) => panic!("knee with translations: {e:?}"),
+    };
+    let grid = RomGrid::with_step(15.0).expect("15° grid");
+    let start = Instant::now();
+    let map = map_rom(&joint, &grid, MapOptions::default());
+    let s = start.elapsed().as_secs_f64();
+    println!(
+        "ostrich knee 15° grid with translations (±3 mm): {} poses ({} viable) in {s:.2} s on {threads} threads = {:.0} poses/s",
+        map.summary.poses,
+        map.summary.viable,
+        grid.len() as f64 / s
+    );
 }
 
 criterion_group!(benches, rom);

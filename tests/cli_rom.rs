@@ -28,7 +28,13 @@ fn temp_csv(name: &str) -> PathBuf {
 
 /// Runs `rom` on the ostrich and returns the JSON summary and the CSV rows.
 fn rom(joint: &str, extra: &[&str]) -> (Value, Vec<[f64; 4]>) {
-    let csv = temp_csv(&format!("{joint}.csv"));
+    // one file per flag set: tests run in parallel and must not share an output
+    let tag: String = extra
+        .join("_")
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    let csv = temp_csv(&format!("{joint}{tag}.csv"));
     let csv_s = csv.to_string_lossy().into_owned();
     let mut args = vec![
         "rom",
@@ -239,4 +245,271 @@ fn the_articulation_criterion_only_removes_poses() {
     ]);
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--articular"));
+}
+
+/// Runs `rom` on the ostrich with `--out DIR/NAME.csv` and returns the JSON summary, the CSV text
+/// and the folder; `env` sets environment variables of the run.
+fn rom_in(
+    dir_name: &str,
+    joint: &str,
+    extra: &[&str],
+    env: &[(&str, &str)],
+) -> (Value, String, PathBuf) {
+    let dir = temp_csv(dir_name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let csv = dir.join(format!("{joint}.csv"));
+    let csv_s = csv.to_string_lossy().into_owned();
+    let mut args = vec!["rom", "scenes/ostrich", "--joint", joint, "--out", &csv_s];
+    args.extend_from_slice(extra);
+    let out = Command::new(BIN)
+        .args(&args)
+        .envs(env.iter().copied())
+        .current_dir(root())
+        .output()
+        .expect("run paleomech");
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    let text = std::fs::read_to_string(&csv).expect("CSV written");
+    (v, text, dir)
+}
+
+fn rows_of(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect()
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+#[test]
+fn translations_are_deterministic_bounded_and_widen_the_knee_map() {
+    // 30° grid (13 × 7 × 13 = 1,183 poses), Demuth's rule on the tibiotarsus vertices within
+    // 1 cm of the femur, translations within ±3 mm.
+    let flags = [
+        "--step",
+        "30",
+        "--articular",
+        "0.01",
+        "--translations",
+        "--translation-box",
+        "0.003",
+    ];
+    let (v1, csv1, _) = rom_in("t1", "knee", &flags, &[("RAYON_NUM_THREADS", "1")]);
+    let (v2, csv2, dir2) = rom_in("t2", "knee", &flags, &[("RAYON_NUM_THREADS", "2")]);
+    // identical for any thread count, byte for byte
+    assert_eq!(csv1, csv2);
+    assert_eq!(v1["viable"], v2["viable"]);
+    assert_eq!(
+        csv1.lines().next(),
+        Some("flexion_deg,abduction_deg,rotation_deg,viable,tx_m,ty_m,tz_m")
+    );
+    let rows = rows_of(&csv1);
+    assert_eq!(rows.len(), 13 * 7 * 13);
+    let h = 0.003;
+    for r in &rows {
+        assert_eq!(r.len(), 7);
+        assert!(r[4..].iter().all(|t| t.abs() <= h + 1e-15), "{r:?}");
+    }
+    let viable: Vec<&Vec<f64>> = rows.iter().filter(|r| r[3] == 1.0).collect();
+    assert_eq!(viable.len() as u64, v1["viable"].as_u64().unwrap());
+    // the translations are used: some viable pose is shifted
+    assert!(viable.iter().any(|r| r[4..].iter().any(|t| *t != 0.0)));
+    assert_eq!(num(&v1["translations"]["box_half_width_m"]), h);
+    assert!(num(&v1["translations"]["max_viable_translation_m"]) <= 3f64.sqrt() * h + 1e-15);
+    // with the joint centre fixed, fewer poses are viable
+    let (fixed, _, _) = rom_in("t0", "knee", &["--step", "30", "--articular", "0.01"], &[]);
+    assert!(fixed["translations"].is_null());
+    assert!(
+        v1["viable"].as_u64().unwrap() > fixed["viable"].as_u64().unwrap(),
+        "{} vs {}",
+        v1["viable"],
+        fixed["viable"]
+    );
+    // rom_knee.json beside the CSV: the summary and the viable poses with their translations
+    let doc = read_json(&dir2.join("rom_knee.json"));
+    assert_eq!(doc["schema"], "paleomech.rom");
+    assert_eq!(doc["summary"]["viable"], v2["viable"]);
+    assert_eq!(doc["viable_pose_columns"].as_array().unwrap().len(), 6);
+    let listed: Vec<Vec<f64>> = doc["viable_poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_array().unwrap().iter().map(num).collect())
+        .collect();
+    assert_eq!(listed.len(), viable.len());
+    for (l, r) in listed.iter().zip(&viable) {
+        assert_eq!(&l[..3], &r[..3]);
+        assert_eq!(&l[3..], &r[4..]);
+    }
+}
+
+#[test]
+fn translation_flags_are_checked() {
+    for (extra, needle) in [
+        (vec!["--translations"], "--articular"),
+        (
+            vec![
+                "--translations",
+                "--articular",
+                "0.01",
+                "--translation-box",
+                "-1",
+            ],
+            "--translation-box",
+        ),
+    ] {
+        let mut args = vec!["rom", "scenes/ostrich", "--joint", "knee", "--step", "30"];
+        args.extend(extra);
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+fn decode_rrd(path: &Path) -> Vec<re_sdk::log::Chunk> {
+    use re_sdk::log::{Chunk, LogMsg};
+    let file = std::fs::File::open(path).expect("rrd");
+    re_log_encoding::DecoderApp::decode_lazy(std::io::BufReader::new(file))
+        .filter_map(|m| match m.expect("decodable") {
+            LogMsg::ArrowMsg(_, arrow) => Some(Chunk::from_arrow_msg(&arrow).expect("chunk")),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn rrd_holds_the_viable_cloud_and_the_non_viable_count() {
+    let dir = temp_csv("rrd");
+    let rrd = dir.join("knee.rrd");
+    let _ = std::fs::remove_file(&rrd);
+    let rrd_s = rrd.to_string_lossy().into_owned();
+    let (v, csv, out_dir) = rom_in("rrd_out", "knee", &["--step", "15", "--rrd", &rrd_s], &[]);
+    let viable = v["viable"].as_u64().unwrap() as usize;
+    assert!(viable > 0);
+    assert_eq!(v["rrd"], rrd_s.as_str());
+    assert!(std::fs::metadata(&rrd).expect("rrd written").len() > 0);
+    // the JSON file without translations: 3 columns
+    let doc = read_json(&out_dir.join("rom_knee.json"));
+    assert_eq!(doc["viable_poses"].as_array().unwrap().len(), viable);
+    assert_eq!(doc["viable_pose_columns"].as_array().unwrap().len(), 3);
+    assert_eq!(rows_of(&csv).len(), 25 * 13 * 25);
+    // decoded by Rerun's own decoder: a Points3D of one point per viable pose, a text log
+    use re_sdk::external::arrow::array::Array as _;
+    let chunks = decode_rrd(&rrd);
+    let mut found_points = None;
+    let mut found_log = false;
+    for c in &chunks {
+        let entity = c.entity_path().to_string();
+        for d in c.component_descriptors() {
+            let archetype = d.archetype.map(|a| a.short_name().to_string());
+            if entity.ends_with("rom/knee/viable")
+                && archetype.as_deref() == Some("Points3D")
+                && d.component.as_str().ends_with("positions")
+            {
+                found_points = c.raw_component_array(d.component).map(|a| a.len());
+            }
+            if entity.ends_with("rom/knee/log") && archetype.as_deref() == Some("TextLog") {
+                found_log = true;
+            }
+        }
+    }
+    assert_eq!(found_points, Some(viable));
+    assert!(found_log);
+    // a path that cannot be written is a clear error before the sweep (no CSV)
+    for bad in ["/proc/paleomech-no/knee.rrd", "/tmp"] {
+        let csv = temp_csv("rrd_bad.csv");
+        let _ = std::fs::remove_file(&csv);
+        let out = run(&[
+            "rom",
+            "scenes/ostrich",
+            "--joint",
+            "knee",
+            "--step",
+            "30",
+            "--out",
+            &csv.to_string_lossy(),
+            "--rrd",
+            bad,
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--rrd") && err.contains(bad), "{bad}: {err}");
+        assert!(!csv.exists(), "{bad}");
+    }
+}
+
+#[test]
+fn write_ranges_exports_the_suggested_ranges_and_keeps_the_others() {
+    let dir = temp_csv("ranges");
+    let osim = dir.join("ranged.osim");
+    let _ = std::fs::remove_file(&osim);
+    let osim_s = osim.to_string_lossy().into_owned();
+    let (v, _, _) = rom_in(
+        "ranges_out",
+        "knee",
+        &["--step", "15", "--write-ranges", &osim_s],
+        &[],
+    );
+    assert_eq!(v["ranges_written"]["osim"], osim_s.as_str());
+    let reimported = paleomech_osim::import_osim(&osim).expect("re-import").model;
+    let scene = paleomech::engine::scene::load_scene_with(
+        &root().join("scenes/ostrich"),
+        Some(std::rc::Rc::new(paleomech_osim::OsimSceneIo)),
+    )
+    .expect("ostrich scene");
+    let original = &scene.model;
+    assert_eq!(reimported.coordinates.len(), original.coordinates.len());
+    let suggested: Vec<(String, [f64; 2])> = v["suggested_coordinate_ranges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let r = &s["range_rad"];
+            (
+                s["coordinate"].as_str().unwrap().to_string(),
+                [num(&r[0]), num(&r[1])],
+            )
+        })
+        .collect();
+    let names: Vec<&str> = suggested.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["R_knee_angle", "R_knee_varus", "R_knee_rotation"]);
+    // abduction = −varus: the varus range is the negated, swapped abduction extremes
+    let e = &v["extremes"]["abduction"];
+    let varus = suggested[1].1;
+    assert!((varus[0] + num(&e["viable_max_deg"]).to_radians()).abs() < 1e-15);
+    assert!((varus[1] + num(&e["viable_min_deg"]).to_radians()).abs() < 1e-15);
+    let mut changed = 0;
+    for (c, o) in reimported.coordinates.iter().zip(&original.coordinates) {
+        assert_eq!(c.name, o.name);
+        match suggested.iter().find(|(n, _)| *n == c.name) {
+            Some((_, r)) => {
+                assert_eq!(c.range, *r, "{}", c.name);
+                changed += usize::from(c.range != o.range);
+            }
+            None => assert_eq!(c.range, o.range, "{}", c.name),
+        }
+        assert_eq!((c.default, c.locked), (o.default, o.locked), "{}", c.name);
+    }
+    assert!(changed > 0, "the map changed no range");
+    // a folder is not an output file
+    let out = run(&[
+        "rom",
+        "scenes/ostrich",
+        "--joint",
+        "knee",
+        "--write-ranges",
+        "/tmp",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--write-ranges"));
 }

@@ -21,10 +21,20 @@
 //! For the ostrich's CustomJoints (axes z, x, y) s = −1: abduction = −q₂ (R_hip_abduction,
 //! R_knee_varus). The JSON summary states the mapping of the joint at hand.
 //!
-//! Output: the CSV `flexion_deg,abduction_deg,rotation_deg,viable` (default
-//! `out/<scene>/rom_<joint>.csv`, written atomically) and a JSON summary on stdout with the
-//! number of poses, the viable count, the timing and, per JCS axis, the viable extremes next to
-//! the model's coordinate range (degrees, mapped through the convention above).
+//! **Translations.** `--translations` (needs `--articular`) optimises, for every rotation, the
+//! translation of the child bone inside a box of ±`--translation-box` metres per axis of the
+//! parent joint frame (Demuth et al. 2025: joint proximity + congruency cost, no
+//! interpenetration; [`paleomech_engine::rom::translation`]); the articulation rule is judged at
+//! the optimum.
+//!
+//! Output: the CSV `flexion_deg,abduction_deg,rotation_deg,viable` (plus `tx_m,ty_m,tz_m` with
+//! `--translations`; default `out/<scene>/rom_<joint>.csv`, written atomically); beside it
+//! `rom_<joint>.json` (atomically): the summary and the viable poses; a JSON summary on stdout with
+//! the number of poses, the viable count, the timing and, per JCS axis, the viable extremes next to
+//! the model's coordinate range (degrees, mapped through the convention above), and the coordinate
+//! ranges the map suggests. `--rrd FILE` writes a Rerun recording of the viable poses as a point
+//! cloud in (flexion, abduction, rotation) degrees; `--write-ranges OUT.osim` writes the model with
+//! those suggested ranges through the OpenSim exporter.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -41,6 +51,11 @@ use paleomech_engine::rom::{
     ArticularSelection, ArticularSpec, AxisExtremes, JointBones, MapOptions, RomGrid, RomJoint,
     map_rom,
 };
+use paleomech_engine::rom::{RomMap, TranslationSearch};
+use paleomech_rerun::record::{log, path as entity_path};
+use paleomech_rerun::{RecordProblems, Recording, RecordingSink};
+use re_sdk_types::archetypes::{Boxes3D, Points3D, TextDocument, TextLog};
+use re_sdk_types::components::{Color, MediaType, Radius, TextLogLevel};
 use serde_json::{Value, json};
 
 use super::{CliError, load_scene, write_atomically};
@@ -68,9 +83,34 @@ pub struct RomArgs {
     /// Also require the joint to stay articulated (Demuth et al.'s rule: the mean distance of the
     /// child's articular vertices to the parent bone stays ≤ 1.07 × its neutral value); the
     /// articular vertices are the child's vertices within this distance (m) of the parent bone in
-    /// the neutral pose (e.g. 0.01). Default: no articulation criterion.
+    /// the neutral pose (e.g. 0.01); distances are measured to the whole parent bone, including
+    /// the triangles that --ignore-within leaves out of the collision test. Default: no
+    /// articulation criterion.
     #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pub articular: Option<f64>,
+    /// Optimise the joint translation of every pose (Demuth et al. 2025): the child bone may
+    /// shift inside a box of ±--translation-box metres to minimise the articular proximity and
+    /// congruency cost without interpenetration; a pose is viable when such a translation keeps
+    /// the joint articulated. Needs --articular. Adds tx_m,ty_m,tz_m (parent joint frame) to the
+    /// CSV.
+    #[arg(long)]
+    pub translations: bool,
+    /// Half-width of the translation box of --translations, metres per axis.
+    #[arg(
+        long,
+        default_value_t = 0.003,
+        value_name = "METRES",
+        allow_negative_numbers = true
+    )]
+    pub translation_box: f64,
+    /// Also write a Rerun recording (.rrd) of the viable poses as a 3-D point cloud with axes
+    /// flexion, abduction, rotation in degrees, and the non-viable count as a text log.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub rrd: Option<PathBuf>,
+    /// Write the scene's model with the map's suggested coordinate ranges (the viable extremes,
+    /// mapped to the joint's coordinates) as an OpenSim 4.6 .osim file.
+    #[arg(long, value_name = "OUT.osim")]
+    pub write_ranges: Option<PathBuf>,
 }
 
 /// Runs `paleomech rom`.
@@ -112,7 +152,43 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             "--articular must be a distance > 0 in metres, got {d}"
         )));
     }
-    let prepared = prepare_joint(model, joint, args.ignore_within, args.articular)?;
+    let translations = if args.translations {
+        if args.articular.is_none() {
+            return Err(CliError::user(
+                "--translations needs --articular METRES: the translation is chosen to keep the                  articular surfaces at their neutral spacing (e.g. --articular 0.01)",
+            ));
+        }
+        if !(args.translation_box.is_finite() && args.translation_box > 0.0) {
+            return Err(CliError::user(format!(
+                "--translation-box must be a distance > 0 in metres, got {}",
+                args.translation_box
+            )));
+        }
+        Some(args.translation_box)
+    } else {
+        None
+    };
+    if let Some(p) = &args.write_ranges
+        && (p.file_name().is_none() || p.is_dir())
+    {
+        return Err(CliError::user(format!(
+            "--write-ranges {}: give a file path such as out/ostrich/ranges.osim",
+            p.display()
+        )));
+    }
+    // Open the recording first, so a bad path fails before the sweep.
+    let recording = match &args.rrd {
+        None => None,
+        Some(p) => Recording::open(&RecordingSink::File(p.clone()), "paleomech_rom")
+            .map_err(|e| CliError::user(format!("--rrd: {e}")))?,
+    };
+    let prepared = prepare_joint(
+        model,
+        joint,
+        args.ignore_within,
+        args.articular,
+        translations,
+    )?;
     let (rom_joint, ignored) = (prepared.joint, prepared.ignored_triangles);
     let prepare_seconds = prepare.elapsed().as_secs_f64();
 
@@ -165,12 +241,15 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             })
         })
         .collect();
-    let summary = json!({
+    let suggested = suggested_ranges(model, joint, &jcs, &map);
+    let json_path = out.with_file_name(format!("rom_{}.json", joint.name));
+    let mut summary = json!({
         "scene": scene.name,
         "joint": joint.name,
         "parent": joint.parent,
         "child": joint.child,
         "csv": out.display().to_string(),
+        "json": json_path.display().to_string(),
         "convention": format!(
             "z-y'-x'' joint coordinate system in the joint frame: pose (flexion, abduction, rotation) \
              = Rz(flexion)·Ry'(abduction)·Rx''(rotation) of the child frame in the parent frame, \
@@ -179,11 +258,16 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             jcs.axes_info[1].describe(joint),
             jcs.axes_info[2].describe(joint)
         ),
-        "criterion": if args.articular.is_some() {
-            "no interpenetration of the bone meshes, and articulated (mean articular distance ≤ 1.07 × neutral, Demuth et al.)"
-        } else {
-            "interpenetration of the bone meshes only (no articulation criterion)"
+        "criterion": match (args.articular.is_some(), translations.is_some()) {
+            (true, true) => "per pose, the child's translation within the box minimising Demuth et al.'s proximity + congruency cost without interpenetration; viable when one was found and the joint is articulated there (mean articular distance ≤ 1.07 × neutral)",
+            (true, false) => "no interpenetration of the bone meshes, and articulated (mean articular distance ≤ 1.07 × neutral, Demuth et al.)",
+            _ => "interpenetration of the bone meshes only (no articulation criterion)",
         },
+        "translations": translations.map(|h| json!({
+            "box_half_width_m": h,
+            "frame": "parent joint frame; a child point x lies at R·x + t",
+            "max_viable_translation_m": s.max_viable_translation,
+        })),
         "ignore_within_m": args.ignore_within,
         "ignored_triangles": { "parent": ignored[0], "child": ignored[1] },
         "poses": s.poses,
@@ -203,17 +287,268 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             "rotation": axis(2, extremes.map(|e| e.rotation)),
         },
         "model_coordinates": coordinates,
+        "suggested_coordinate_ranges": suggested.iter().map(SuggestedRange::to_json).collect::<Vec<_>>(),
     });
+
+    if let Some(p) = &args.write_ranges {
+        let mut ranged = model.clone();
+        let mut written = Vec::new();
+        for r in &suggested {
+            if let (Some(name), Some(range)) = (&r.coordinate, r.range_rad)
+                && let Some(c) = ranged.coordinates.iter_mut().find(|c| &c.name == name)
+            {
+                c.range = range;
+                written.push(name.clone());
+            }
+        }
+        let text = paleomech_osim::export_osim(&ranged);
+        write_atomically(p, text.as_bytes()).map_err(|e| {
+            CliError::user(format!("--write-ranges: cannot write {}: {e}", p.display()))
+        })?;
+        summary["ranges_written"] = json!({
+            "osim": p.display().to_string(),
+            "coordinates": written,
+        });
+    }
+
+    if let Some(rec) = recording {
+        let target = record_cloud(rec, &joint.name, &map)?;
+        summary["rrd"] = json!(target.map(|t| t.display().to_string()));
+    }
+
+    // rom_<joint>.json: the summary and the viable set.
+    let columns: Vec<&str> = if map.translations.is_some() {
+        vec![
+            "flexion_deg",
+            "abduction_deg",
+            "rotation_deg",
+            "tx_m",
+            "ty_m",
+            "tz_m",
+        ]
+    } else {
+        vec!["flexion_deg", "abduction_deg", "rotation_deg"]
+    };
+    let viable_poses: Vec<Value> = map
+        .viable_poses_with_translations()
+        .iter()
+        .map(|(p, t)| {
+            if map.translations.is_some() {
+                json!([
+                    p.flexion_deg,
+                    p.abduction_deg,
+                    p.rotation_deg,
+                    t.x,
+                    t.y,
+                    t.z
+                ])
+            } else {
+                json!([p.flexion_deg, p.abduction_deg, p.rotation_deg])
+            }
+        })
+        .collect();
+    let document = json!({
+        "schema": "paleomech.rom",
+        "schema_version": 1,
+        "summary": summary,
+        "viable_pose_columns": columns,
+        "viable_poses": viable_poses,
+    });
+    let bytes =
+        serde_json::to_vec_pretty(&document).map_err(|e| CliError::Internal(e.to_string()))?;
+    write_atomically(&json_path, &bytes)
+        .map_err(|e| CliError::user(format!("cannot write {}: {e}", json_path.display())))?;
+
     let text =
         serde_json::to_string_pretty(&summary).map_err(|e| CliError::Internal(e.to_string()))?;
     println!("{text}");
     Ok(())
 }
 
+/// Records the viable poses of `map` into `rec` and closes it: `rom/<joint>/viable` (Points3D at
+/// (flexion, abduction, rotation) in degrees), `rom/<joint>/grid` (the swept box), a text log
+/// `rom/<joint>/log` with the viable and non-viable counts, and a legend `rom/<joint>/axes`.
+/// Returns the final `.rrd` path.
+fn record_cloud(rec: Recording, joint: &str, map: &RomMap) -> Result<Option<PathBuf>, CliError> {
+    let stream = rec.stream().clone();
+    let mut problems = RecordProblems::default();
+    let s = &map.summary;
+    let points: Vec<[f32; 3]> = map
+        .viable_poses()
+        .iter()
+        .map(|p| {
+            [
+                p.flexion_deg as f32,
+                p.abduction_deg as f32,
+                p.rotation_deg as f32,
+            ]
+        })
+        .collect();
+    let step = s.step_deg.iter().copied().fold(f64::INFINITY, f64::min);
+    log(
+        &stream,
+        entity_path(&["rom", joint, "viable"]),
+        &Points3D::new(points)
+            .with_radii([Radius::new_scene_units((0.2 * step) as f32)])
+            .with_colors([Color::from_rgb(60, 170, 90)]),
+        true,
+        &mut problems,
+    );
+    let g = &map.grid;
+    let lo = [g.flexion.min_deg, g.abduction.min_deg, g.rotation.min_deg];
+    let hi = [g.flexion.max_deg, g.abduction.max_deg, g.rotation.max_deg];
+    log(
+        &stream,
+        entity_path(&["rom", joint, "grid"]),
+        &Boxes3D::from_mins_and_sizes(
+            [[lo[0] as f32, lo[1] as f32, lo[2] as f32]],
+            [[
+                (hi[0] - lo[0]) as f32,
+                (hi[1] - lo[1]) as f32,
+                (hi[2] - lo[2]) as f32,
+            ]],
+        )
+        .with_colors([Color::from_rgb(128, 128, 128)]),
+        true,
+        &mut problems,
+    );
+    log(
+        &stream,
+        entity_path(&["rom", joint, "log"]),
+        &TextLog::new(format!(
+            "joint {joint}: {} of {} poses viable; {} not viable ({} interpenetrating, {} disarticulated)",
+            s.viable,
+            s.poses,
+            s.poses - s.viable,
+            s.penetrating,
+            s.disarticulated
+        ))
+        .with_level(TextLogLevel::INFO),
+        true,
+        &mut problems,
+    );
+    log(
+        &stream,
+        entity_path(&["rom", joint, "axes"]),
+        &TextDocument::new(format!(
+            "# ROM map of {joint}\n\nEach point is a viable pose: x = flexion, y = abduction, \
+             z = long-axis rotation, all in degrees (z-y'-x'' joint coordinate system); grid step \
+             {step}°. The grey box is the swept grid."
+        ))
+        .with_media_type(MediaType::markdown()),
+        true,
+        &mut problems,
+    );
+    if let Some(p) = problems.0.first() {
+        return Err(CliError::Internal(format!("recording: {p}")));
+    }
+    rec.finish()
+        .map_err(|e| CliError::user(format!("--rrd: {e}")))
+}
+
+/// A coordinate range suggested by a map for one JCS axis (radians, in the coordinate's own
+/// terms), or why none can be given.
+#[derive(Debug, Clone)]
+struct SuggestedRange {
+    axis: &'static str,
+    coordinate: Option<String>,
+    range_rad: Option<[f64; 2]>,
+    note: Option<String>,
+}
+
+impl SuggestedRange {
+    fn to_json(&self) -> Value {
+        json!({
+            "axis": self.axis,
+            "coordinate": self.coordinate,
+            "range_rad": self.range_rad,
+            "range_deg": self.range_rad.map(|r| [r[0].to_degrees(), r[1].to_degrees()]),
+            "note": self.note,
+        })
+    }
+}
+
+/// The coordinate ranges that `map`'s viable extremes imply for the coordinates driving the
+/// joint's three rotation axes: JCS angle θ = s·(slope·q + intercept + constant) is inverted for
+/// an axis driven by one linear (e.g. identity) function of one coordinate; other axes get a note.
+fn suggested_ranges(
+    model: &Model,
+    joint: &Joint,
+    jcs: &JcsMapping,
+    map: &RomMap,
+) -> Vec<SuggestedRange> {
+    let e = map.summary.extremes;
+    let mut out: Vec<SuggestedRange> = Vec::new();
+    for (k, m) in jcs.axes_info.iter().enumerate() {
+        let mut r = SuggestedRange {
+            axis: m.name,
+            coordinate: None,
+            range_rad: None,
+            note: None,
+        };
+        let a = m.axis(joint);
+        let driven: Vec<_> = a
+            .terms
+            .iter()
+            .filter(|t| !matches!(t.function, CoordinateFunction::Constant(_)))
+            .collect();
+        let constant: f64 = a
+            .terms
+            .iter()
+            .filter_map(|t| match t.function {
+                CoordinateFunction::Constant(v) => Some(v),
+                _ => None,
+            })
+            .sum();
+        let extremes = e.map(|e| [e.flexion, e.abduction, e.rotation][k]);
+        match (driven.as_slice(), extremes) {
+            (_, None) => r.note = Some("no viable pose".into()),
+            ([], _) => r.note = Some("axis not driven by a coordinate".into()),
+            ([t], Some(x)) => {
+                let name = joint.coordinates.get(t.coordinate).cloned();
+                r.coordinate = name.clone();
+                match (&t.function, name) {
+                    (CoordinateFunction::Linear { slope, intercept }, Some(name))
+                        if *slope != 0.0 && model.coordinates.iter().any(|c| c.name == name) =>
+                    {
+                        let q =
+                            |deg: f64| (m.sign * deg.to_radians() - intercept - constant) / slope;
+                        let (a, b) = (q(x.min_deg), q(x.max_deg));
+                        r.range_rad = Some([a.min(b), a.max(b)]);
+                    }
+                    _ => r.note = Some(
+                        "the axis is not a linear function of its coordinate; range not inverted"
+                            .into(),
+                    ),
+                }
+            }
+            (_, _) => r.note = Some("axis driven by several coordinates".into()),
+        }
+        // A coordinate driving two axes keeps the intersection of their ranges.
+        if let (Some(name), Some(range)) = (&r.coordinate, r.range_rad)
+            && let Some(prev) = out
+                .iter_mut()
+                .find(|p| p.coordinate.as_ref() == Some(name) && p.range_rad.is_some())
+        {
+            let pr = prev.range_rad.unwrap_or(range);
+            let both = [pr[0].max(range[0]), pr[1].min(range[1])];
+            prev.range_rad = Some(both);
+            r.range_rad = Some(both);
+            r.note = Some(format!(
+                "coordinate also drives the {} axis: ranges intersected",
+                prev.axis
+            ));
+        }
+        out.push(r);
+    }
+    out
+}
+
 /// A joint ready to map, as `paleomech rom` builds it.
 #[derive(Debug, Clone)]
 pub struct PreparedJoint {
-    /// Both bones in their JCS frames with collision hierarchies (no articulation criterion).
+    /// Both bones in their JCS frames with collision hierarchies (and the articulation criterion and
+    /// translation search when asked for).
     pub joint: RomJoint,
     /// Triangles left out by `ignore_within`: [parent, child].
     pub ignored_triangles: [usize; 2],
@@ -224,13 +559,17 @@ pub struct PreparedJoint {
 /// child offset frames turned into z–y′–x″ JCS frames (see the module docs) that coincide in the
 /// neutral pose, and the triangles within `ignore_within` metres of the joint centre left out
 /// (0: none); with `articular` = Some(d), Demuth et al.'s articulation criterion on the child's
-/// vertices within d metres of the parent bone in the neutral pose. Errors name the joint, body or
-/// mesh file.
+/// vertices within d metres of the whole parent bone in the neutral pose (distances always to the
+/// whole parent bone, also when `ignore_within` removes triangles from the collision test); with
+/// `translations` =
+/// Some(h) (needs `articular`), the per-pose translation search inside ±h metres (default
+/// search settings of [`TranslationSearch::new`]). Errors name the joint, body or mesh file.
 pub fn prepare_joint(
     model: &Model,
     joint: &Joint,
     ignore_within: f64,
     articular: Option<f64>,
+    translations: Option<f64>,
 ) -> Result<PreparedJoint, CliError> {
     let jcs = JcsMapping::of(joint)?;
     let mut parent = bone(model, joint, &joint.parent, "parent")?;
@@ -254,6 +593,15 @@ pub fn prepare_joint(
         origin: distal.translation,
         rotation: distal.matrix3 * jcs.axes,
     };
+    // The articular distances are measured to the whole parent bone, including the articular
+    // triangles that `ignore_within` leaves out of the collision test.
+    let mut spec = articular
+        .map(|d| ArticularSpec::demuth(ArticularSelection::NeutralProximity { max_distance: d }));
+    if let Some(spec) = &mut spec
+        && ignore_within > 0.0
+    {
+        spec.proximal_surface = Some(parent.clone());
+    }
     let mut ignored_triangles = [0usize; 2];
     if ignore_within > 0.0 {
         ignored_triangles = [
@@ -261,20 +609,24 @@ pub fn prepare_joint(
             drop_within(&mut child, &distal_frame, ignore_within),
         ];
     }
-    let joint = RomJoint::new(
-        &JointBones {
-            proximal_mesh: &parent,
-            proximal_frame,
-            distal_mesh: &child,
-            distal_frame,
-        },
-        articular
-            .map(|d| {
-                ArticularSpec::demuth(ArticularSelection::NeutralProximity { max_distance: d })
-            })
-            .as_ref(),
-    )
-    .map_err(|e| CliError::user(format!("joint '{}': {e}", joint.name)))?;
+    let bones = JointBones {
+        proximal_mesh: &parent,
+        proximal_frame,
+        distal_mesh: &child,
+        distal_frame,
+    };
+    let name = &joint.name;
+    let joint = match (translations, &spec) {
+        (None, _) => RomJoint::new(&bones, spec.as_ref()),
+        (Some(h), Some(spec)) => TranslationSearch::new(h)
+            .and_then(|search| RomJoint::with_translations(&bones, spec, search)),
+        (Some(_), None) => {
+            return Err(CliError::user(format!(
+                "joint '{name}': translation optimisation needs an articulation criterion (--articular)"
+            )));
+        }
+    }
+    .map_err(|e| CliError::user(format!("joint '{name}': {e}")))?;
     Ok(PreparedJoint {
         joint,
         ignored_triangles,

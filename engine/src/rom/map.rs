@@ -7,12 +7,13 @@
 use std::io::{IsTerminal, Write};
 use std::time::Instant;
 
+use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::RomError;
 use super::grid::{GridPose, RomGrid};
-use super::viability::{PoseVerdict, RomJoint};
+use super::viability::{PoseOutcome, PoseVerdict, RomJoint};
 
 /// Options of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -78,6 +79,14 @@ pub struct RomSummary {
     pub volume_fraction: f64,
     /// Whether the neutral pose (0, 0, 0) is viable, when it is a grid pose.
     pub neutral_viable: Option<bool>,
+    /// Half-width of the translation box (mesh unit) when translations were optimised per pose,
+    /// else null.
+    #[serde(default)]
+    pub translation_half_width: Option<f64>,
+    /// Largest |translation| (mesh unit) over the viable poses when translations were
+    /// optimised, else null.
+    #[serde(default)]
+    pub max_viable_translation: Option<f64>,
 }
 
 /// The result of a sweep: the grid, one verdict per pose (grid order) and the summary.
@@ -87,6 +96,9 @@ pub struct RomMap {
     pub grid: RomGrid,
     /// Verdict of each pose, by linear grid index.
     pub verdicts: Vec<PoseVerdict>,
+    /// The optimised translation of each pose (mesh unit, proximal joint frame; grid order)
+    /// when the joint optimises translations, else `None`.
+    pub translations: Option<Vec<DVec3>>,
     /// Summary numbers.
     pub summary: RomSummary,
 }
@@ -107,12 +119,17 @@ pub fn map_rom(joint: &RomJoint, grid: &RomGrid, options: MapOptions) -> RomMap 
     } else {
         None
     };
-    const CHUNK: usize = 512;
-    let chunks: Vec<Vec<PoseVerdict>> = (0..n.div_ceil(CHUNK))
+    // Smaller chunks when every pose runs a translation search (tens of collision tests).
+    let chunk: usize = if joint.translation_search().is_some() {
+        32
+    } else {
+        512
+    };
+    let chunks: Vec<Vec<PoseOutcome>> = (0..n.div_ceil(chunk))
         .into_par_iter()
         .map(|c| {
-            let out: Vec<PoseVerdict> = (c * CHUNK..((c + 1) * CHUNK).min(n))
-                .map(|i| joint.classify(&grid.pose(i).rotation()))
+            let out: Vec<PoseOutcome> = (c * chunk..((c + 1) * chunk).min(n))
+                .map(|i| joint.classify_pose(&grid.pose(i).rotation()))
                 .collect();
             if let Some(b) = &bar {
                 b.inc(out.len() as u64);
@@ -120,15 +137,26 @@ pub fn map_rom(joint: &RomJoint, grid: &RomGrid, options: MapOptions) -> RomMap 
             out
         })
         .collect();
-    let verdicts: Vec<PoseVerdict> = chunks.into_iter().flatten().collect();
+    let outcomes: Vec<PoseOutcome> = chunks.into_iter().flatten().collect();
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let seconds = start.elapsed().as_secs_f64();
-    let summary = summarise(grid, &verdicts, seconds);
+    let verdicts: Vec<PoseVerdict> = outcomes.iter().map(|o| o.verdict).collect();
+    let mut summary = summarise(grid, &verdicts, seconds);
+    let translations = joint.translation_search().map(|search| {
+        summary.translation_half_width = Some(search.half_width);
+        summary.max_viable_translation = outcomes
+            .iter()
+            .filter(|o| o.verdict.is_viable())
+            .map(|o| o.translation.length())
+            .reduce(f64::max);
+        outcomes.iter().map(|o| o.translation).collect()
+    });
     RomMap {
         grid: *grid,
         verdicts,
+        translations,
         summary,
     }
 }
@@ -181,6 +209,8 @@ pub fn summarise(grid: &RomGrid, verdicts: &[PoseVerdict], seconds: f64) -> RomS
         volume_deg3: volume,
         volume_fraction: if total > 0.0 { volume / total } else { 0.0 },
         neutral_viable,
+        translation_half_width: None,
+        max_viable_translation: None,
     }
 }
 
@@ -218,6 +248,20 @@ impl RomMap {
             .collect()
     }
 
+    /// The viable poses (degrees) with their translations (mesh unit; zero when translations
+    /// were not optimised), in grid order.
+    pub fn viable_poses_with_translations(&self) -> Vec<(GridPose, DVec3)> {
+        self.verdicts
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_viable())
+            .map(|(i, _)| {
+                let t = self.translations.as_ref().map_or(DVec3::ZERO, |t| t[i]);
+                (self.grid.pose(i), t)
+            })
+            .collect()
+    }
+
     /// Suggested coordinate ranges (rad): the per-axis extremes of the viable set. Error when
     /// no pose is viable.
     pub fn coordinate_ranges(&self) -> Result<CoordinateRanges, RomError> {
@@ -233,12 +277,21 @@ impl RomMap {
     }
 
     /// Writes the CSV `flexion_deg,abduction_deg,rotation_deg,viable` (one row per pose, grid
-    /// order, viable as 1/0) to `out`.
+    /// order, viable as 1/0) to `out`; when translations were optimised, three more columns
+    /// `tx_m,ty_m,tz_m` give each pose's translation (mesh unit, metres for OpenSim geometry;
+    /// proximal joint frame; 0 for poses without a feasible translation).
     pub fn write_csv<W: Write>(&self, mut out: W) -> std::io::Result<()> {
-        writeln!(out, "flexion_deg,abduction_deg,rotation_deg,viable")?;
+        let mut out = std::io::BufWriter::new(&mut out);
+        match &self.translations {
+            None => writeln!(out, "flexion_deg,abduction_deg,rotation_deg,viable")?,
+            Some(_) => writeln!(
+                out,
+                "flexion_deg,abduction_deg,rotation_deg,viable,tx_m,ty_m,tz_m"
+            )?,
+        }
         for (i, v) in self.verdicts.iter().enumerate() {
             let p = self.grid.pose(i);
-            writeln!(
+            write!(
                 out,
                 "{},{},{},{}",
                 p.flexion_deg,
@@ -246,6 +299,10 @@ impl RomMap {
                 p.rotation_deg,
                 u8::from(v.is_viable())
             )?;
+            if let Some(t) = &self.translations {
+                write!(out, ",{},{},{}", t[i].x, t[i].y, t[i].z)?;
+            }
+            writeln!(out)?;
         }
         out.flush()
     }

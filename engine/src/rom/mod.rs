@@ -2,7 +2,8 @@
 //! mobility"; ALGORITHMS.md D): manual per-coordinate limits ([`manual`]) and automated,
 //! collision-based ROM maps after Manafzadeh & Padian 2018 ([`grid`], [`viability`], [`map`]):
 //! every z–y′–x″ rotation of a grid is classified as osteologically viable when the bone meshes
-//! do not interpenetrate and the joint stays articulated.
+//! do not interpenetrate and the joint stays articulated, optionally after optimising the joint
+//! translation per pose (Demuth et al. 2025; [`translation`]).
 //!
 //! Angles: degrees in grids, maps and CSV output; radians in rotation matrices and coordinate
 //! ranges. Lengths: the unit of the meshes (metres for OpenSim geometry).
@@ -11,6 +12,7 @@ pub mod collide;
 pub mod grid;
 pub mod manual;
 pub mod map;
+pub mod translation;
 pub mod viability;
 
 #[cfg(test)]
@@ -21,8 +23,10 @@ pub use manual::{CoordinateLimit, RomViolation, check_limits, limits_from_model}
 pub use map::{
     AxisExtremes, CoordinateRanges, MapOptions, RomExtremes, RomMap, RomSummary, map_rom,
 };
+pub use translation::{TranslationOptimum, TranslationSearch, search_translation};
 pub use viability::{
-    ArticularCriterion, ArticularSelection, ArticularSpec, JointBones, PoseVerdict, RomJoint,
+    ArticularCriterion, ArticularSelection, ArticularSpec, JointBones, PoseOutcome, PoseVerdict,
+    RomJoint,
 };
 
 use thiserror::Error;
@@ -63,6 +67,12 @@ pub enum RomError {
     /// The articulation criterion is malformed.
     #[error("articular criterion: {reason}")]
     BadArticular {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The translation search settings are malformed or cannot be used.
+    #[error("translation search: {reason}")]
+    BadTranslation {
         /// What is wrong.
         reason: String,
     },

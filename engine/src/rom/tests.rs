@@ -247,6 +247,7 @@ fn disarticulation_follows_mean_distance_rule() {
         max_ratio: 3.0,
         slack: 0.0,
         grid_cells: 64,
+        proximal_surface: None,
     };
     let j = joint(&plate, &patch, Some(&spec));
     let a = j.articular().unwrap();
@@ -442,4 +443,238 @@ fn abduction_pole_has_zero_volume_weight_and_unreachable_bones_are_errors() {
         ),
         "{e}"
     );
+}
+
+/// The square patch of [`disarticulation_follows_mean_distance_rule`] (y = 0, x ∈ [0.5, 1.5],
+/// z ∈ [−0.5, 0.5]; articular vertices: its 4 corners) above a plate whose top is y = −g.
+fn plate_and_patch(g: f64) -> (TriMesh, TriMesh) {
+    let plate = box_mesh(DVec3::new(-5.0, -g - 0.2, -5.0), DVec3::new(5.0, -g, 5.0));
+    let patch = TriMesh::new(
+        vec![
+            DVec3::new(0.5, 0.0, -0.5),
+            DVec3::new(1.5, 0.0, -0.5),
+            DVec3::new(1.5, 0.0, 0.5),
+            DVec3::new(0.5, 0.0, 0.5),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
+    (plate, patch)
+}
+
+/// Closed form of the translation search on the plate and patch. With corner heights
+/// yᵢ = (R·xᵢ)_y above the joint centre, the distances are dᵢ = g + yᵢ + t_y (t_x, t_z do not
+/// matter), so C(t) = (ȳ + t_y)² + var(y): the unconstrained optimum is t_y = −ȳ clamped to
+/// [−h, h]; no interpenetration requires t_y > −(min yᵢ + g), so the constrained optimum is
+/// t_c = max(clamp(−ȳ), −(min yᵢ + g)) when that is < h (else no translation is feasible),
+/// and d̄ = g + ȳ + t_c. Returns (t_c, d̄, margin of feasibility, height of the lowest corner
+/// above the plate at t_c) or None when infeasible.
+fn plate_translation_closed_form(r: &DMat3, g: f64, h: f64) -> Option<(f64, f64, f64, f64)> {
+    let corners = [
+        DVec3::new(0.5, 0.0, -0.5),
+        DVec3::new(1.5, 0.0, -0.5),
+        DVec3::new(1.5, 0.0, 0.5),
+        DVec3::new(0.5, 0.0, 0.5),
+    ];
+    let y: Vec<f64> = corners.iter().map(|c| (*r * *c).y).collect();
+    let mean = y.iter().sum::<f64>() / 4.0;
+    let lowest = y.iter().copied().fold(f64::INFINITY, f64::min);
+    let floor = -(lowest + g);
+    if floor >= h {
+        return None;
+    }
+    let t = (-mean).clamp(-h, h).max(floor);
+    Some((t, g + mean + t, h - floor, lowest + g + t))
+}
+
+/// Translation search (Demuth et al. 2025) on the plate and patch, against the closed form:
+/// in pure flexion φ the viable band widens from φ ∈ [−6°, 1°] (fixed joint centre) to
+/// [−12°, 6°]; on a 3-D grid every pose away from a threshold has the predicted verdict and
+/// translation; the map is identical with 1 and 2 threads and its CSV carries tx, ty, tz.
+#[test]
+fn translation_search_matches_closed_form_on_plate_and_patch() {
+    let (g, h) = (0.3, 0.1);
+    let (plate, patch) = plate_and_patch(g);
+    let spec = ArticularSpec {
+        selection: ArticularSelection::Indices(vec![0, 1, 2, 3]),
+        min_ratio: 0.6,
+        max_ratio: 1.07,
+        slack: 0.0,
+        grid_cells: 128,
+        proximal_surface: None,
+    };
+    let bones = JointBones {
+        proximal_mesh: &plate,
+        proximal_frame: IDENTITY_FRAME,
+        distal_mesh: &patch,
+        distal_frame: IDENTITY_FRAME,
+    };
+    let search = TranslationSearch::new(h).unwrap();
+    let j = RomJoint::with_translations(&bones, &spec, search).unwrap();
+    let fixed = RomJoint::new(&bones, Some(&spec)).unwrap();
+    let a = j.articular().unwrap();
+    assert!((a.neutral_mean - g).abs() < 1e-9);
+    assert!((a.lower - 0.6 * g).abs() < 1e-12 && (a.upper - 1.07 * g).abs() < 1e-12);
+
+    // 1-DOF flexion sweep at 1°
+    let grid = RomGrid::new(
+        AxisRange::new("flexion", -25.0, 25.0, 1.0).unwrap(),
+        AxisRange::new("abduction", 0.0, 0.0, 1.0).unwrap(),
+        AxisRange::new("rotation", 0.0, 0.0, 1.0).unwrap(),
+    )
+    .unwrap();
+    let m = map_rom(&j, &grid, MapOptions::default());
+    let m0 = map_rom(&fixed, &grid, MapOptions::default());
+    assert!(m0.translations.is_none());
+    let e = m.summary.extremes.unwrap();
+    assert_eq!((e.flexion.min_deg, e.flexion.max_deg), (-12.0, 6.0));
+    let e0 = m0.summary.extremes.unwrap();
+    assert_eq!((e0.flexion.min_deg, e0.flexion.max_deg), (-6.0, 1.0));
+    let ts = m.translations.as_ref().unwrap();
+    for (i, v) in m.verdicts.iter().enumerate() {
+        let f = grid.pose(i).flexion_deg;
+        let s = f.to_radians().sin();
+        // −(g + h)/1.5 = −0.267 (φ = −15.5°): below it no translation in the box lifts the
+        // patch's far edge off the plate
+        if s < -(g + h) / 1.5 {
+            assert_eq!(*v, PoseVerdict::Penetrating, "flexion {f}");
+            assert_eq!(ts[i], DVec3::ZERO);
+        } else if !(-12.0..=6.0).contains(&f) {
+            assert!(
+                matches!(v, PoseVerdict::Disarticulated { .. }),
+                "flexion {f}: {v:?}"
+            );
+        } else {
+            assert!(v.is_viable(), "flexion {f}: {v:?}");
+        }
+        if !matches!(v, PoseVerdict::Penetrating) {
+            // t = (0, clamp(−sin φ, −h, h), 0), to the search resolution
+            let t = ts[i];
+            assert_eq!((t.x, t.z), (0.0, 0.0), "flexion {f}");
+            assert!(
+                (t.y - (-s).clamp(-h, h)).abs() <= search.min_step,
+                "flexion {f}: {t}"
+            );
+        }
+    }
+    assert_eq!(m.summary.translation_half_width, Some(h));
+    let max_t = m.summary.max_viable_translation.unwrap();
+    assert!(max_t <= h + 1e-12 && max_t > 0.9 * h, "{max_t}");
+
+    // 3-D grid: every pose away from a threshold against the closed form
+    let grid = RomGrid::new(
+        AxisRange::new("flexion", -24.0, 24.0, 4.0).unwrap(),
+        AxisRange::new("abduction", -30.0, 30.0, 10.0).unwrap(),
+        AxisRange::new("rotation", -30.0, 30.0, 10.0).unwrap(),
+    )
+    .unwrap();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| map_rom(&j, &grid, MapOptions::default()))
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one.verdicts, two.verdicts);
+    assert_eq!(one.translations, two.translations);
+    let ts = one.translations.as_ref().unwrap();
+    let tol = search.min_step + 1e-6;
+    // distance-grid cell: half-width (reach of the corners + of the box) · 128/126, / 64
+    let reach = 1.5f64.hypot(0.5) + search.reach();
+    let cell = 2.0 * reach * 128.0 / 126.0 / 128.0;
+    let (mut checked, mut kinds) = (0, [0usize; 3]);
+    for (i, v) in one.verdicts.iter().enumerate() {
+        let p = grid.pose(i);
+        match plate_translation_closed_form(&p.rotation(), g, h) {
+            None => {
+                assert_eq!(*v, PoseVerdict::Penetrating, "{p:?}");
+                kinds[0] += 1;
+                checked += 1;
+            }
+            Some((t, d, feasible_margin, clearance)) => {
+                // the distance grid is exact (a linear field) only more than a cell above the
+                // plate: a cell straddling the plate's top interpolates across the kink of |d|
+                if feasible_margin < tol
+                    || clearance < 2.0 * cell
+                    || (d - a.lower).abs() < tol
+                    || (d - a.upper).abs() < tol
+                {
+                    continue;
+                }
+                let viable = d >= a.lower && d <= a.upper;
+                assert_eq!(v.is_viable(), viable, "{p:?}: {v:?}, closed form d̄ {d}");
+                assert!(
+                    (ts[i].y - t).abs() <= search.min_step,
+                    "{p:?}: {} vs {t}",
+                    ts[i]
+                );
+                assert_eq!((ts[i].x, ts[i].z), (0.0, 0.0), "{p:?}");
+                kinds[if viable { 1 } else { 2 }] += 1;
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > grid.len() * 4 / 5, "{checked} of {}", grid.len());
+    assert!(kinds.iter().all(|k| *k > 20), "{kinds:?}");
+
+    // CSV with the translation columns
+    let mut buf = Vec::new();
+    one.write_csv(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "flexion_deg,abduction_deg,rotation_deg,viable,tx_m,ty_m,tz_m"
+    );
+    assert_eq!(lines.len(), grid.len() + 1);
+    for (line, t) in lines[1..].iter().zip(ts) {
+        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(f.len(), 7);
+        assert_eq!([f[4], f[5], f[6]], t.to_array());
+    }
+}
+
+#[test]
+fn translation_search_needs_valid_settings() {
+    let (plate, patch) = plate_and_patch(0.3);
+    let bones = JointBones {
+        proximal_mesh: &plate,
+        proximal_frame: IDENTITY_FRAME,
+        distal_mesh: &patch,
+        distal_frame: IDENTITY_FRAME,
+    };
+    let spec = ArticularSpec::demuth(ArticularSelection::Indices(vec![0, 1, 2, 3]));
+    let bad = TranslationSearch {
+        half_width: -1.0,
+        ..TranslationSearch::new(0.1).unwrap()
+    };
+    let e = RomJoint::with_translations(&bones, &spec, bad).unwrap_err();
+    assert!(matches!(e, RomError::BadTranslation { .. }), "{e}");
+    assert!(e.to_string().contains("half_width"), "{e}");
+}
+
+/// The articular distances are measured to `proximal_surface` when given (here a plate 2g below
+/// the patch), not to the collision mesh (a plate g below).
+#[test]
+fn articular_distances_use_the_given_proximal_surface() {
+    let g = 0.1;
+    let (plate, patch) = plate_and_patch(g);
+    let (deeper, _) = plate_and_patch(2.0 * g);
+    let bones = JointBones {
+        proximal_mesh: &plate,
+        proximal_frame: IDENTITY_FRAME,
+        distal_mesh: &patch,
+        distal_frame: IDENTITY_FRAME,
+    };
+    let mut spec = ArticularSpec::demuth(ArticularSelection::Indices(vec![0, 1, 2, 3]));
+    let own = RomJoint::new(&bones, Some(&spec)).unwrap();
+    assert!((own.articular().unwrap().neutral_mean - g).abs() < 1e-9);
+    spec.proximal_surface = Some(deeper);
+    let other = RomJoint::new(&bones, Some(&spec)).unwrap();
+    assert!((other.articular().unwrap().neutral_mean - 2.0 * g).abs() < 1e-9);
+    // collision is still against the plate g below: flexion by −5° puts the far corners under it
+    let r = DMat3::from_rotation_z((-5f64).to_radians());
+    assert_eq!(other.classify(&r), PoseVerdict::Penetrating);
 }

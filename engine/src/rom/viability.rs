@@ -16,12 +16,19 @@
 //!    d₀ = d̄(I) the neutral (articulated) spacing, the pose is articulated when
 //!    `min_ratio·d₀ ≤ d̄(R) ≤ max_ratio·d₀ + slack`. Defaults: `min_ratio` 0, `max_ratio` 1.07,
 //!    `slack` 0. Deviation from Demuth: d_t is the neutral spacing of the given model, not
-//!    half the radius of a sphere fitted to the proximal articular surface, and the joint
-//!    translation is not optimised per pose (the joint centre stays where the model puts it).
+//!    half the radius of a sphere fitted to the proximal articular surface.
+//!
+//! By default the joint centre stays where the model puts it (no translation). A joint built with
+//! [`RomJoint::with_translations`] instead optimises, for every rotation, the translation t of the
+//! distal bone inside a box (Demuth et al. 2025; [`super::translation`]): a distal point x_d then
+//! lies at R·x_d + t. The pose is viable when a translation free of interpenetration was found
+//! and the mean-distance rule holds at that translation; it is `Penetrating` when no seed of the
+//! search is free of interpenetration, `Disarticulated` when the rule fails at the optimum.
 //!
 //! d̄ is evaluated on a precomputed unsigned distance grid of the proximal mesh (trilinear
 //! interpolation, `grid_cells` cells per axis over the cube that the articular vertices can
-//! reach, i.e. half-width = their largest distance from the joint centre plus one cell); the
+//! reach, i.e. half-width = their largest distance from the joint centre, plus the reach of the
+//! translation box when translations are optimised, plus one cell); the
 //! interpolation error is below about one cell size and averages out over the vertices.
 //!
 //! Checks run cheapest first (articulation, then interpenetration); the verdict names the
@@ -34,6 +41,7 @@ use rayon::prelude::*;
 
 use super::RomError;
 use super::collide::{MeshBvh, RigidMap, Tri, meshes_intersect};
+use super::translation::{TranslationSearch, search_translation};
 use crate::geometry::acs::{AnatomicalFrame, check_rotation};
 use crate::geometry::mesh::TriMesh;
 
@@ -79,6 +87,11 @@ pub struct ArticularSpec {
     pub slack: f64,
     /// Distance-grid cells per axis (4 … 512; default 64).
     pub grid_cells: usize,
+    /// The proximal surface that distances are measured to (in the proximal mesh's coordinates,
+    /// like [`JointBones::proximal_mesh`]), when it differs from the collision mesh: e.g. the
+    /// whole proximal bone when the articular triangles were left out of the collision test.
+    /// `None`: the proximal collision mesh.
+    pub proximal_surface: Option<TriMesh>,
 }
 
 impl ArticularSpec {
@@ -90,6 +103,7 @@ impl ArticularSpec {
             max_ratio: 1.07,
             slack: 0.0,
             grid_cells: 64,
+            proximal_surface: None,
         }
     }
 }
@@ -170,6 +184,26 @@ impl ArticularCriterion {
             .sum();
         sum / self.vertices.len() as f64
     }
+
+    /// Mean d̄ and population variance (mesh unit, mesh unit²) of the distances of the articular
+    /// vertices placed at `rotation`·x_v + `translation` to the proximal mesh (distance grid).
+    pub fn distance_stats(&self, rotation: &DMat3, translation: DVec3) -> (f64, f64) {
+        let n = self.vertices.len() as f64;
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for v in &self.vertices {
+            let d = self.field.sample(*rotation * *v + translation);
+            sum += d;
+            sum2 += d * d;
+        }
+        let mean = sum / n;
+        (mean, (sum2 / n - mean * mean).max(0.0))
+    }
+
+    /// Demuth et al.'s cost C = (d̄ − d₀)² + var(d) (mesh unit²) at `rotation`, `translation`.
+    pub fn cost(&self, rotation: &DMat3, translation: DVec3) -> f64 {
+        let (mean, var) = self.distance_stats(rotation, translation);
+        (mean - self.neutral_mean).powi(2) + var
+    }
 }
 
 /// Why a pose is or is not viable.
@@ -193,6 +227,16 @@ impl PoseVerdict {
     }
 }
 
+/// The verdict of a pose and the joint translation it was judged at (mesh unit, proximal joint
+/// frame; zero unless the joint optimises translations, and for poses without a feasible one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseOutcome {
+    /// Why the pose is or is not viable.
+    pub verdict: PoseVerdict,
+    /// The translation of the distal bone (mesh unit).
+    pub translation: DVec3,
+}
+
 /// A joint prepared for ROM sweeps: both meshes in their joint frames with collision
 /// hierarchies, and the optional articulation criterion. Immutable and `Sync`.
 #[derive(Debug, Clone)]
@@ -202,6 +246,7 @@ pub struct RomJoint {
     proximal_parry: ParryMesh,
     distal_parry: ParryMesh,
     articular: Option<ArticularCriterion>,
+    translation: Option<TranslationSearch>,
 }
 
 fn to_frame(mesh: &TriMesh, frame: &AnatomicalFrame) -> Vec<DVec3> {
@@ -264,6 +309,29 @@ impl RomJoint {
         bones: &JointBones,
         articular: Option<&ArticularSpec>,
     ) -> Result<RomJoint, RomError> {
+        RomJoint::build(bones, articular, None)
+    }
+
+    /// Prepares a joint whose translation is optimised per pose inside the box of `search`
+    /// (Demuth et al. 2025): as [`RomJoint::new`], with the collision hierarchies and the distance
+    /// grid enlarged by the box's reach (√3 · half_width). The articulation criterion is
+    /// required: its distances define the cost. Errors: those of [`RomJoint::new`] and bad
+    /// search settings.
+    pub fn with_translations(
+        bones: &JointBones,
+        articular: &ArticularSpec,
+        search: TranslationSearch,
+    ) -> Result<RomJoint, RomError> {
+        search.validate()?;
+        RomJoint::build(bones, Some(articular), Some(search))
+    }
+
+    fn build(
+        bones: &JointBones,
+        articular: Option<&ArticularSpec>,
+        translation: Option<TranslationSearch>,
+    ) -> Result<RomJoint, RomError> {
+        let extra = translation.map_or(0.0, |t| t.reach());
         for (which, mesh) in [
             ("proximal", bones.proximal_mesh),
             ("distal", bones.distal_mesh),
@@ -285,8 +353,8 @@ impl RomJoint {
         let dv = to_frame(bones.distal_mesh, &bones.distal_frame);
         let p_reach = pv.iter().map(|v| v.length()).fold(0.0, f64::max);
         let d_reach = dv.iter().map(|v| v.length()).fold(0.0, f64::max);
-        let ptris = reachable(&pv, &bones.proximal_mesh.triangles, d_reach);
-        let dtris = reachable(&dv, &bones.distal_mesh.triangles, p_reach);
+        let ptris = reachable(&pv, &bones.proximal_mesh.triangles, d_reach + extra);
+        let dtris = reachable(&dv, &bones.distal_mesh.triangles, p_reach + extra);
         let far = |which| {
             RomError::BadMesh {
             which,
@@ -299,7 +367,24 @@ impl RomJoint {
         let distal_parry = parry_mesh("distal", dv.clone(), bones.distal_mesh)?;
         let articular = match articular {
             None => None,
-            Some(spec) => Some(build_articular(spec, &dv, &proximal_parry)?),
+            Some(spec) => {
+                let surface = match &spec.proximal_surface {
+                    None => None,
+                    Some(mesh) => {
+                        mesh.validate().map_err(|e| RomError::BadMesh {
+                            which: "proximal articular surface",
+                            reason: e.to_string(),
+                        })?;
+                        Some(parry_mesh(
+                            "proximal articular surface",
+                            to_frame(mesh, &bones.proximal_frame),
+                            mesh,
+                        )?)
+                    }
+                };
+                let target = surface.as_ref().unwrap_or(&proximal_parry);
+                Some(build_articular(spec, &dv, target, extra)?)
+            }
         };
         Ok(RomJoint {
             proximal,
@@ -307,6 +392,7 @@ impl RomJoint {
             proximal_parry,
             distal_parry,
             articular,
+            translation,
         })
     }
 
@@ -348,8 +434,68 @@ impl RomJoint {
         .unwrap_or(true)
     }
 
-    /// Classifies the pose `rotation` (distal frame relative to proximal; orthonormal).
+    /// The translation search, when the joint optimises translations.
+    pub fn translation_search(&self) -> Option<&TranslationSearch> {
+        self.translation.as_ref()
+    }
+
+    /// True when the distal mesh placed by `rotation` and then `translation` (mesh unit,
+    /// proximal joint frame) touches or crosses the proximal mesh. Translations longer than the
+    /// reach the joint was prepared for may miss contacts of pruned triangles.
+    pub fn penetrates_at(&self, rotation: &DMat3, translation: DVec3) -> bool {
+        meshes_intersect(
+            &self.proximal,
+            &self.distal,
+            &RigidMap {
+                rotation: *rotation,
+                translation,
+            },
+        )
+    }
+
+    /// Classifies the pose `rotation` (distal frame relative to proximal; orthonormal) and
+    /// returns the translation it was judged at: zero for a joint without translation search,
+    /// else the optimum of the search (zero when no feasible translation exists).
+    pub fn classify_pose(&self, rotation: &DMat3) -> PoseOutcome {
+        let (Some(search), Some(a)) = (&self.translation, &self.articular) else {
+            return PoseOutcome {
+                verdict: self.classify(rotation),
+                translation: DVec3::ZERO,
+            };
+        };
+        // Improvements below ~1e-12 of the squared length scale are rounding noise.
+        let scale = a.neutral_mean + search.half_width;
+        let tolerance = 1e-12 * scale * scale;
+        let found = search_translation(
+            search,
+            tolerance,
+            |t| a.cost(rotation, t),
+            |t| !self.penetrates_at(rotation, t),
+        );
+        let Some(opt) = found else {
+            return PoseOutcome {
+                verdict: PoseVerdict::Penetrating,
+                translation: DVec3::ZERO,
+            };
+        };
+        let (d, _) = a.distance_stats(rotation, opt.translation);
+        let verdict = if d >= a.lower && d <= a.upper {
+            PoseVerdict::Viable
+        } else {
+            PoseVerdict::Disarticulated { mean_distance: d }
+        };
+        PoseOutcome {
+            verdict,
+            translation: opt.translation,
+        }
+    }
+
+    /// Classifies the pose `rotation` (distal frame relative to proximal; orthonormal); for a
+    /// joint with translation search this is the verdict of [`RomJoint::classify_pose`].
     pub fn classify(&self, rotation: &DMat3) -> PoseVerdict {
+        if self.translation.is_some() && self.articular.is_some() {
+            return self.classify_pose(rotation).verdict;
+        }
         if let Some(a) = &self.articular {
             let d = a.mean_distance(rotation);
             if !(d >= a.lower && d <= a.upper) {
@@ -368,6 +514,7 @@ fn build_articular(
     spec: &ArticularSpec,
     distal_local: &[DVec3],
     proximal: &ParryMesh,
+    extra_reach: f64,
 ) -> Result<ArticularCriterion, RomError> {
     let bad = |reason: String| RomError::BadArticular { reason };
     if !(spec.min_ratio.is_finite() && spec.min_ratio >= 0.0) {
@@ -425,7 +572,7 @@ fn build_articular(
             "no articular vertices selected; give vertex indices or increase max_distance".into(),
         ));
     }
-    let reach = vertices.iter().map(|v| v.length()).fold(0.0, f64::max);
+    let reach = vertices.iter().map(|v| v.length()).fold(0.0, f64::max) + extra_reach;
     let cells = spec.grid_cells;
     // half-width: the reach plus one cell (solve h = reach + 2h/cells)
     let half = (reach * cells as f64 / (cells as f64 - 2.0)).max(1e-12);
