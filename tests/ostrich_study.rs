@@ -68,6 +68,17 @@ fn ostrich_study_writes_consistent_results() {
     );
     let combos = r["combinations"].as_array().unwrap();
     assert_eq!(combos.len(), 2);
+    // The swing leg's 2-DOF ankle is free (the rapier replay maps it to two hinges in series),
+    // held like the rest of the swing leg by a reserve.
+    let model: Value =
+        serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    let abduction = model["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "L_ankle_abduction")
+        .expect("L_ankle_abduction");
+    assert_eq!(abduction["locked"], false);
     for c in combos {
         let lam = c["max_vertical_grf_bw"].as_f64().unwrap();
         let bis = c["bisection_grf_bw"].as_f64().unwrap();

@@ -1,7 +1,8 @@
 //! `paleomech run` of a maximal-load study writes a Rerun recording that Rerun's own decoder
-//! reads back, with the model, the muscles coloured by activation, the GRF arrow and one tick per
-//! combination on the `load_factor_milli` timeline; an unwritable output folder is a clear error
-//! before any analysis runs.
+//! reads back, with the model, the muscles coloured by activation, the GRF arrow, one tick per
+//! combination on the `load_factor_milli` timeline, and every combination's forward-dynamics
+//! replay (50 ms) on the `replay_time_us` timeline under `replay/<posture>/<variant>/…`; an
+//! unwritable output folder is a clear error before any analysis runs.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::BufReader;
@@ -42,7 +43,23 @@ fn a_study_run_records_every_combination() {
     let mut archetypes: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     let mut load_ticks = BTreeSet::new();
     let lf = re_sdk::TimelineName::from_static_str("load_factor_milli");
+    let rt = re_sdk::TimelineName::from_static_str("replay_time_us");
+    let tick = re_sdk::TimelineName::from_static_str("tick");
+    // Replay entity → its replay times (µs).
+    let mut replay_times: BTreeMap<String, BTreeSet<i64>> = BTreeMap::new();
     for c in &chunks {
+        let entity = c.entity_path().to_string();
+        if let Some(t) = c.timelines().get(&rt) {
+            // The replay is on its own timeline, not on the tick or load-factor ones.
+            assert!(
+                c.timelines().get(&tick).is_none() && c.timelines().get(&lf).is_none(),
+                "{entity} mixes the replay timeline with tick/load_factor"
+            );
+            replay_times
+                .entry(entity.clone())
+                .or_default()
+                .extend(t.times_raw().iter().copied());
+        }
         let set = archetypes.entry(c.entity_path().to_string()).or_default();
         for d in c.component_descriptors() {
             if let Some(a) = &d.archetype {
@@ -72,6 +89,61 @@ fn a_study_run_records_every_combination() {
     }
     // Two strength variants × one posture = two replayed combinations at distinct λ*.
     assert_eq!(load_ticks.len(), 2, "{load_ticks:?}");
+
+    // The forward-dynamics replay of each combination, under a path that names it: every body's
+    // transform and the skeleton at every sample of the 50 ms replay (dt = 0.5 ms: 101 samples,
+    // 0..=50 000 µs), and the drift plot of a free coordinate.
+    let results: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let expected: BTreeSet<i64> = (0..=100).map(|i| i * 500).collect();
+    let combos = results["combinations"].as_array().unwrap();
+    assert_eq!(combos.len(), 2);
+    for c in combos {
+        let (posture, variant) = (
+            c["posture"].as_str().unwrap(),
+            c["variant"].as_str().unwrap(),
+        );
+        assert!(
+            c["replay"].is_object(),
+            "{posture}/{variant} was not replayed"
+        );
+        let entity = |parts: &[&str]| {
+            re_sdk::EntityPath::new(
+                parts
+                    .iter()
+                    .map(|p| re_sdk::EntityPathPart::new(*p))
+                    .collect(),
+            )
+            .to_string()
+        };
+        for leaf in ["pelvis", "femur", "tibia", "pes", "skeleton"] {
+            let e = entity(&["replay", posture, variant, leaf]);
+            let times = replay_times.get(&e).unwrap_or_else(|| {
+                panic!(
+                    "no replay of {e}: {:?}",
+                    replay_times.keys().collect::<Vec<_>>()
+                )
+            });
+            assert_eq!(times, &expected, "{e}");
+        }
+        let e = entity(&["replay", posture, variant, "femur"]);
+        assert!(
+            archetypes
+                .get(&e)
+                .is_some_and(|s| s.contains("Transform3D") && s.contains("TransformAxes3D")),
+            "{e}: {:?}",
+            archetypes.get(&e)
+        );
+        let plot = entity(&["plots", "replay", posture, variant, "knee_flexion"]);
+        assert_eq!(replay_times.get(&plot), Some(&expected), "{plot}");
+    }
+    // Nothing else is on the replay timeline.
+    assert_eq!(
+        replay_times.len(),
+        2 * (5 + 11),
+        "{:?}",
+        replay_times.keys()
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -6,12 +6,8 @@
 
 model("ostrich_rankin2016");
 import_osim("model/Rankin2016_Ostrich.osim");
-// The swing leg carries no muscles and is held by unbounded reserves, so locking one of its
-// coordinates barely changes the result (holding it at its default instead of the motion's value
-// moves the COM slightly: λ* changes by 1.6e-4 BW). Locking the left ankle's abduction
-// makes that ankle a hinge, which the rapier replay can represent (its multibody has no 2-DOF
-// angular joint); with it free the replay is left with an unactuated rotation.
-lock("L_ankle_abduction");
+// The swing leg carries no muscles and is held by unbounded reserves (below). Its 2-DOF left
+// ankle (L_ankle_angle, L_ankle_abduction) is replayed in rapier as two hinges in series.
 
 // Pose: the frame of peak vertical GRF on the right foot of the running trial. In
 // model/motions/Ostrich_Run_GRF.mot `ground_force_vy` (applied to R_pes, see
@@ -34,7 +30,7 @@ ground_contact(#{ body: "R_pes", at: [0.1336, -0.0220, -0.0043] });
 // leg: they carry whatever the stance leg's muscles do not have to.
 for c in ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz",
           "L_hip_extension", "L_hip_abduction", "L_hip_rotation", "L_knee_angle", "L_knee_varus",
-          "L_knee_rotation", "L_ankle_angle", "L_mtp_angle"] {
+          "L_knee_rotation", "L_ankle_angle", "L_ankle_abduction", "L_mtp_angle"] {
     reserve(c);
 }
 // The MTP reserve of the paper: BW x neutral hip height = 738 N·m.

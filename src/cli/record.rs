@@ -1,16 +1,39 @@
 //! The Rerun recording of `paleomech run`: the model at its default pose, then every study
 //! combination replayed through the ECS stages (posture → paths and moment arms → loads at
 //! λ* → static optimisation → activations), one tick each, on the `tick` and `load_factor_milli`
-//! timelines.
+//! timelines; then every combination's forward-dynamics replay ([`super::replay`]) on its own
+//! timeline, [`REPLAY_TIMELINE`], under `replay/<posture>/<variant>/…`:
+//!
+//! | path | archetype |
+//! |---|---|
+//! | `replay/<posture>/<variant>/<body>` | `Transform3D` (body → ground) every sample, `TransformAxes3D` static |
+//! | `replay/<posture>/<variant>/skeleton` | `LineStrips3D`: parent → child body origins, every sample |
+//! | `plots/replay/<posture>/<variant>/<coordinate>` | `Scalars`: q(t) − q(0) of each free coordinate (deg or m) |
 
 use std::path::PathBuf;
 
+use glam::DAffine3;
 use paleomech_engine::ecs::{LoadCase, Sim};
+use paleomech_engine::model::validate::build_tree;
+use paleomech_engine::model::{CoordinateKind, Model};
 use paleomech_engine::optimize::study::{StudyResults, StudySpec, fmax_of};
 use paleomech_engine::scene::Scene;
-use paleomech_rerun::{RecordingSink, RerunPlugin, finish_recording, set_load_factor};
+use paleomech_rerun::convert::{finite_pose, transform, vec3};
+use paleomech_rerun::record::{log, path};
+use paleomech_rerun::{
+    RecordProblems, Recording, RecordingSink, RerunPlugin, RerunRecording, finish_recording,
+    set_load_factor,
+};
+use re_sdk_types::archetypes::{LineStrips3D, Scalars, TransformAxes3D};
 
 use super::CliError;
+use super::replay::CombinationReplay;
+
+/// The timeline of the forward-dynamics replays: sequence = replay time in µs, round(t·10⁶).
+pub const REPLAY_TIMELINE: &str = "replay_time_us";
+
+/// Length of the body axes drawn in a replay, m.
+const REPLAY_AXIS_LENGTH: f32 = 0.03;
 
 /// Fraction of λ* at which a combination is replayed: just inside the feasible set, where the
 /// static optimisation still solves (at λ* itself the feasible set is a single point).
@@ -27,11 +50,11 @@ pub fn open(sink: RecordingSink) -> Result<Option<RerunPlugin>, CliError> {
         .map_err(|e| CliError::user(e.to_string()))
 }
 
-/// Records `scene` (and `study`, when given) through `plugin`; returns the `.rrd` path for a
-/// file sink.
+/// Records `scene` (and `study`, when given: the spec, its results and the forward-dynamics
+/// replays of its combinations) through `plugin`; returns the `.rrd` path for a file sink.
 pub fn record(
     scene: &Scene,
-    study: Option<(&StudySpec, &StudyResults)>,
+    study: Option<(&StudySpec, &StudyResults, &[CombinationReplay])>,
     plugin: RerunPlugin,
 ) -> Result<Option<PathBuf>, CliError> {
     let mut sim = Sim::new();
@@ -39,7 +62,7 @@ pub fn record(
     sim.spawn_model(scene.model.clone())
         .map_err(|e| CliError::user(e.to_string()))?;
     sim.tick();
-    if let Some((spec, results)) = study {
+    if let Some((spec, results, _)) = study {
         let contact = scene.model.body_index(&spec.contact_body).ok_or_else(|| {
             CliError::Internal(format!("contact body {} vanished", spec.contact_body))
         })?;
@@ -69,9 +92,116 @@ pub fn record(
             sim.tick();
         }
     }
+    let mut replay_problems = RecordProblems::default();
+    if let Some((_, _, replays)) = study
+        && let Some(rec) = sim.world.get_resource::<RerunRecording>()
+    {
+        record_replays(&rec.recording, &scene.model, replays, &mut replay_problems);
+    }
     let summary = finish_recording(&mut sim).map_err(|e| CliError::user(e.to_string()))?;
-    for p in &summary.problems {
+    for p in summary.problems.iter().chain(&replay_problems.0) {
         eprintln!("warning: recording: {p}");
     }
     Ok(summary.path)
+}
+
+/// Logs every replay of `replays` (trajectories of `model`'s coordinates, rad or m, over t in s)
+/// on the calling thread at every sample, on the [`REPLAY_TIMELINE`] only: body poses, a stick
+/// skeleton and the drift of each free coordinate (see the module table). Problems (a pose that
+/// is not finite, a model whose joints do not form a tree, SDK errors) go to `problems`; the
+/// other replays are still recorded. Returns the number of samples logged.
+pub fn record_replays(
+    recording: &Recording,
+    model: &Model,
+    replays: &[CombinationReplay],
+    problems: &mut RecordProblems,
+) -> usize {
+    let tree = match build_tree(model) {
+        Ok(t) => t,
+        Err(e) => {
+            problems.push(format!("replays not recorded: {e}"));
+            return 0;
+        }
+    };
+    let joints: Vec<(usize, usize)> = tree
+        .joints()
+        .map(|(_, tj)| (tj.parent, tj.child))
+        .filter(|(p, _)| *p > 0)
+        .collect();
+    let moving: Vec<usize> = (0..model.coordinates.len())
+        .filter(|k| !model.coordinates[*k].locked)
+        .collect();
+    let rec = recording.stream();
+    let mut samples = 0;
+    // Only the replay timeline on what follows: clear the tick and load-factor stamps.
+    rec.reset_time();
+    for r in replays {
+        let root = ["replay", r.posture.as_str(), r.variant.as_str()];
+        let body_path = |b: usize| {
+            let name = model.bodies[b - 1].name.as_str();
+            path(&[root[0], root[1], root[2], name])
+        };
+        for b in 1..=model.bodies.len() {
+            log(
+                rec,
+                body_path(b),
+                &TransformAxes3D::new(REPLAY_AXIS_LENGTH),
+                true,
+                problems,
+            );
+        }
+        let Some((_, q_start)) = r.trajectory.first() else {
+            continue;
+        };
+        for (t, q) in &r.trajectory {
+            if q.len() != model.coordinates.len() || !t.is_finite() {
+                problems.push(format!(
+                    "replay {}/{}: a sample at t = {t} s does not fit the model; skipped",
+                    r.posture, r.variant
+                ));
+                continue;
+            }
+            rec.set_time_sequence(REPLAY_TIMELINE, (t * 1e6).round() as i64);
+            let poses: Vec<DAffine3> = tree.poses(q);
+            if !poses.iter().all(finite_pose) {
+                problems.push(format!(
+                    "replay {}/{}: non-finite pose at t = {t} s; sample skipped",
+                    r.posture, r.variant
+                ));
+                continue;
+            }
+            for (b, pose) in poses.iter().enumerate().skip(1) {
+                log(rec, body_path(b), &transform(pose), false, problems);
+            }
+            let strips: Vec<[[f32; 3]; 2]> = joints
+                .iter()
+                .map(|&(p, c)| [vec3(poses[p].translation), vec3(poses[c].translation)])
+                .collect();
+            log(
+                rec,
+                path(&[root[0], root[1], root[2], "skeleton"]),
+                &LineStrips3D::new(strips),
+                false,
+                problems,
+            );
+            for &k in &moving {
+                let c = &model.coordinates[k];
+                let d = q[k] - q_start[k];
+                let shown = match c.kind {
+                    CoordinateKind::Rotational => d.to_degrees(),
+                    CoordinateKind::Translational => d,
+                };
+                log(
+                    rec,
+                    path(&["plots", "replay", root[1], root[2], c.name.as_str()]),
+                    &Scalars::single(shown),
+                    false,
+                    problems,
+                );
+            }
+            samples += 1;
+        }
+    }
+    rec.reset_time();
+    samples
 }

@@ -76,7 +76,7 @@ pub fn run(
     if let Some(spec) = &scene.study {
         let mut results =
             run_study(&scene.model, spec).map_err(|e| CliError::user(e.to_string()))?;
-        replay::replay_study(&scene.model, spec, &mut results);
+        let replays = replay::replay_study(&scene.model, spec, &mut results);
         let json =
             serde_json::to_vec_pretty(&results).map_err(|e| CliError::Internal(e.to_string()))?;
         write("results.json", &json)?;
@@ -111,10 +111,14 @@ pub fn run(
             "wrote {0}/results.json, {0}/max_load.csv, {0}/activations.csv, {0}/max_load.svg and {0}/postures.svg",
             out.display()
         );
-        study = Some((spec, results));
+        study = Some((spec, results, replays));
     }
     if let Some(plugin) = recorder
-        && let Some(path) = record::record(&scene, study.as_ref().map(|(s, r)| (*s, r)), plugin)?
+        && let Some(path) = record::record(
+            &scene,
+            study.as_ref().map(|(s, r, p)| (*s, r, p.as_slice())),
+            plugin,
+        )?
     {
         println!(
             "wrote {} (open it with `rerun {}`; see README)",

@@ -17,13 +17,33 @@
 //! | none (Weld, or every coordinate locked)       | fixed                                  |
 //! | one pure rotation (Pin, or one left of a Ball)| revolute about that axis               |
 //! | one pure translation (Slider)                 | prismatic along that axis              |
-//! | two or three pure rotations (Ball, Jcs, Universal) | spherical (3 rotational DoF; a Universal gains its third) |
+//! | two pure rotations (Universal, a Jcs/Ball/CustomJoint with one left locked) | two revolutes in series through a light intermediate body |
+//! | three pure rotations (Ball, Jcs)              | spherical                              |
 //! | six (Free)                                    | free 6-DoF joint to the parent         |
 //!
 //! Rapier coordinate = s·(q − q₀) for a one-coordinate joint (s = |axis|, 1 for named joints),
 //! so the coordinate range becomes the rapier limit [s(lo − q₀), s(hi − q₀)]. Rapier's default
 //! joint damping (0.1 on angular DoFs) is removed. Coordinate couplers are not modelled: a
 //! dependent coordinate is frozen like a locked one.
+//!
+//! # Two rotational coordinates
+//! Rapier 0.36 multibody joints with exactly two free angular axes hit `todo!()`, and a
+//! spherical joint would add an unactuated third rotation. A joint with exactly two unlocked
+//! pure-rotation coordinates is therefore built as two revolute joints in series
+//! ([`JointMapping::RevoluteChain`]): parent → *outer* revolute → intermediate body → *inner*
+//! revolute → child. The outer coordinate is the one whose axis stays fixed in the parent while
+//! the other coordinate moves (for OpenSim's R = R(a₁,q₁)·R(a₂,q₂)·…, the earlier one); with
+//! that order the chain reproduces the engine's finite rotation R(u, s₁Δq₁)·R(v, s₂Δq₂) about the
+//! joint axes u, v at `q`, not only its tangent. The intermediate body sits at the child's joint
+//! frame M (both axes pass through its origin) with its COM there, a mass of
+//! [`BuildOptions::intermediate_mass_fraction`] (default 10⁻⁶) × the child's mass and an isotropic
+//! inertia of the same fraction × the child's mean principal inertia about its COM (floored at
+//! `min_mass`, `min_inertia`). It is not model mass, so it feels no gravity (gravity scale 0:
+//! a correct static solution stays an equilibrium, since nothing in the inverse problem has to
+//! hold it up). A point mass on both axes adds nothing to the inertia of either rotation about
+//! the joint centre; it only adds m·a of the joint centre to the parent and its own small
+//! inertia to the joint's mass matrix, both ~10⁻⁶ relative (the universal-pendulum tests in
+//! `tests/two_rotations.rs` bound the effect on periods and initial accelerations).
 //!
 //! # Contact and playback
 //! [`RapierModel::add_contacts`] adds a level ground half-space and foot colliders, with the
@@ -95,6 +115,9 @@ pub enum JointMapping {
     Revolute,
     Prismatic,
     Spherical,
+    /// Two revolute joints in series through a light intermediate body (two rotational
+    /// coordinates; see the crate docs).
+    RevoluteChain,
     Free,
 }
 
@@ -108,9 +131,16 @@ pub struct MappedJoint {
     pub child: usize,
     /// Tree index of the parent body.
     pub parent: usize,
-    /// For one-coordinate joints: the model coordinate and the scale s (rapier value = s·(q − q₀)).
+    /// For one-coordinate joints, and the outer revolute of a [`JointMapping::RevoluteChain`]:
+    /// the model coordinate and the scale s (rapier value = s·(q − q₀)).
     pub dof: Option<(usize, f64)>,
+    /// The rapier joint (for a chain: the outer revolute, parent → intermediate body).
     pub handle: MultibodyJointHandle,
+    /// For a [`JointMapping::RevoluteChain`]: the inner revolute's model coordinate, scale s and
+    /// rapier joint (intermediate body → child).
+    pub inner: Option<(usize, f64, MultibodyJointHandle)>,
+    /// For a [`JointMapping::RevoluteChain`]: the light intermediate body.
+    pub intermediate: Option<RigidBodyHandle>,
 }
 
 /// Options of [`RapierModel::new`].
@@ -125,6 +155,10 @@ pub struct BuildOptions {
     pub min_inertia: f64,
     /// Smallest body mass, kg (massless bodies get this).
     pub min_mass: f64,
+    /// Mass and inertia of the intermediate body of a two-rotation joint
+    /// ([`JointMapping::RevoluteChain`]) as a fraction of the child's mass and mean principal
+    /// inertia (dimensionless, default 10⁻⁶; floored at `min_mass` and `min_inertia`).
+    pub intermediate_mass_fraction: f64,
 }
 
 impl Default for BuildOptions {
@@ -134,6 +168,7 @@ impl Default for BuildOptions {
             limits: true,
             min_inertia: 1e-9,
             min_mass: 1e-6,
+            intermediate_mass_fraction: 1e-6,
         }
     }
 }
@@ -169,6 +204,8 @@ pub struct RapierModel {
     pub q0: Vec<f64>,
     /// Model coordinates that move in the engine (not locked, not coupler-dependent).
     pub free_coordinates: Vec<usize>,
+    /// The intermediate bodies of two-rotation joints (not model bodies; see the crate docs).
+    pub intermediates: Vec<RigidBodyHandle>,
     tree: KinematicTree,
     /// COM of every tree body in its body frame (0 for ground).
     local_coms: Vec<DVec3>,
@@ -212,6 +249,64 @@ fn body_twist(
     (vee(d.matrix * poses[b].matrix3.transpose()), d.translation)
 }
 
+/// Mass properties of the intermediate body of a two-rotation joint whose child is `child`: COM
+/// at the body origin (the joint centre), mass = fraction × the child's mass, isotropic inertia =
+/// fraction × the child's mean principal inertia about its COM (kg, kg·m²), floored at
+/// `min_mass` and `min_inertia`.
+fn intermediate_mass_properties(child: &Body, o: &BuildOptions) -> MassProperties {
+    let c = mass_properties(child, o);
+    let f = if o.intermediate_mass_fraction.is_finite() {
+        o.intermediate_mass_fraction.max(0.0)
+    } else {
+        0.0
+    };
+    let mass = (f * c.mass()).max(o.min_mass);
+    let inertia = (f * c.principal_inertia().element_sum() / 3.0).max(o.min_inertia);
+    MassProperties::new(DVec3::ZERO, mass, DVec3::splat(inertia))
+}
+
+/// A revolute multibody joint about the local x axes of `frame1` (on the parent) and `frame2`
+/// (on the child), with rapier limits `limits` (rad) when given.
+fn revolute(
+    frame1: Pose,
+    frame2: Pose,
+    limits: Option<[f64; 2]>,
+) -> rapier3d_f64::dynamics::GenericJoint {
+    let mut b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+        .local_frame1(frame1)
+        .local_frame2(frame2);
+    if let Some(l) = limits {
+        b = b.limits(JointAxis::AngX, l);
+    }
+    b.build()
+}
+
+/// Whether coordinate `a` (rather than `b`) is the outer rotation of the two-rotation joint
+/// between tree bodies `parent` and `child` at coordinates `q` (rad): the outer rotation's axis
+/// stays fixed in the parent frame while the inner coordinate moves. Compares how far each
+/// axis, expressed in the parent, turns when the other coordinate moves by 10⁻⁴ rad; ties (axes
+/// that commute) keep the model order (`a` first).
+fn outer_is_first(
+    tree: &KinematicTree,
+    q: &[f64],
+    parent: usize,
+    child: usize,
+    a: usize,
+    b: usize,
+) -> bool {
+    let axis_in_parent = |q: &[f64], k: usize| {
+        let poses = tree.poses(q);
+        let partials = tree.pose_partials(q, &poses);
+        poses[parent].matrix3.transpose() * body_twist(&poses, &partials, child, k).0
+    };
+    let turn = |axis: usize, moved: usize| {
+        let mut qp = q.to_vec();
+        qp[moved] += 1e-4;
+        (axis_in_parent(&qp, axis) - axis_in_parent(q, axis)).length()
+    };
+    turn(a, b) <= turn(b, a)
+}
+
 impl RapierModel {
     /// Builds the multibody at coordinates `q` (model order, rad or m), at rest.
     pub fn new(
@@ -251,6 +346,7 @@ impl RapierModel {
         }
 
         let mut joints = Vec::new();
+        let mut intermediates = Vec::new();
         for (j, tj) in tree.joints() {
             let joint = &model.joints[j];
             let coords: Vec<usize> = tj
@@ -278,6 +374,62 @@ impl RapierModel {
                 why: why.to_string(),
             };
             let pure_rotation = |t: &(DVec3, DVec3)| t.0.length() > eps && t.1.length() < eps;
+            let frame_on_parent = poses[tj.parent].inverse() * m_ground;
+            if coords.len() == 2 && twists.iter().all(pure_rotation) {
+                let (w0, w1) = (twists[0].0, twists[1].0);
+                if w0.cross(w1).length() <= 1e-6 * w0.length() * w1.length() {
+                    return Err(unsupported("its two rotational coordinates share one axis"));
+                }
+                let (o, i) = if outer_is_first(&tree, &q, tj.parent, tj.child, coords[0], coords[1])
+                {
+                    (0, 1)
+                } else {
+                    (1, 0)
+                };
+                let (wo, wi) = (twists[o].0, twists[i].0);
+                let (ko, so) = (coords[o], wo.length());
+                let (ki, si) = (coords[i], wi.length());
+                let mp = intermediate_mass_properties(&model.bodies[tj.child - 1], options);
+                let mid = world.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(to_pose(&m_ground))
+                        .additional_mass_properties(mp)
+                        .gravity_scale(0.0)
+                        .can_sleep(false),
+                );
+                let colliders = &world.colliders;
+                world.bodies[mid].recompute_mass_properties_from_colliders(colliders);
+                let align_o = Pose::from_rotation(DQuat::from_rotation_arc(DVec3::X, wo / so));
+                let align_i = Pose::from_rotation(DQuat::from_rotation_arc(DVec3::X, wi / si));
+                let limit = |k: usize, s: f64| {
+                    options.limits.then(|| {
+                        let [lo, hi] = model.coordinates[k].range;
+                        [s * (lo - q[k]), s * (hi - q[k])]
+                    })
+                };
+                let outer = revolute(to_pose(&frame_on_parent) * align_o, align_o, limit(ko, so));
+                let inner = revolute(align_i, to_pose(&tj.child_offset) * align_i, limit(ki, si));
+                let handle = world
+                    .multibody_joints
+                    .insert(bodies[tj.parent], mid, outer, true)
+                    .ok_or_else(|| RapierError::Insert(joint.name.clone()))?;
+                let inner_handle = world
+                    .multibody_joints
+                    .insert(mid, bodies[tj.child], inner, true)
+                    .ok_or_else(|| RapierError::Insert(joint.name.clone()))?;
+                intermediates.push(mid);
+                joints.push(MappedJoint {
+                    name: joint.name.clone(),
+                    mapping: JointMapping::RevoluteChain,
+                    child: tj.child,
+                    parent: tj.parent,
+                    dof: Some((ko, so)),
+                    handle,
+                    inner: Some((ki, si, inner_handle)),
+                    intermediate: Some(mid),
+                });
+                continue;
+            }
             let (mapping, axis, dof) = match coords.len() {
                 0 => (JointMapping::Fixed, DVec3::X, None),
                 1 => {
@@ -300,9 +452,7 @@ impl RapierModel {
                         ));
                     }
                 }
-                2 | 3 if twists.iter().all(pure_rotation) => {
-                    (JointMapping::Spherical, DVec3::X, None)
-                }
+                3 if twists.iter().all(pure_rotation) => (JointMapping::Spherical, DVec3::X, None),
                 6 => (JointMapping::Free, DVec3::X, None),
                 _ => {
                     return Err(unsupported(
@@ -315,10 +465,10 @@ impl RapierModel {
                 JointMapping::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
                 JointMapping::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
                 JointMapping::Spherical => JointAxesMask::LOCKED_SPHERICAL_AXES,
-                JointMapping::Free => JointAxesMask::empty(),
+                JointMapping::Free | JointMapping::RevoluteChain => JointAxesMask::empty(),
             };
             let align = Pose::from_rotation(DQuat::from_rotation_arc(DVec3::X, axis));
-            let frame1 = to_pose(&(poses[tj.parent].inverse() * m_ground)) * align;
+            let frame1 = to_pose(&frame_on_parent) * align;
             let frame2 = to_pose(&tj.child_offset) * align;
             let mut builder = GenericJointBuilder::new(locked)
                 .local_frame1(frame1)
@@ -345,10 +495,12 @@ impl RapierModel {
                 parent: tj.parent,
                 dof,
                 handle,
+                inner: None,
+                intermediate: None,
             });
         }
         // Rapier adds a stabilising damping of 0.1 on every angular DoF; the check wants none.
-        for h in &bodies[1..] {
+        for h in bodies[1..].iter().chain(&intermediates) {
             if let Some(link) = world.multibody_joints.rigid_body_link(*h).copied()
                 && let Some(mb) = world.multibody_joints.get_multibody_mut(link.multibody)
             {
@@ -361,6 +513,7 @@ impl RapierModel {
             joints,
             q0: q,
             free_coordinates,
+            intermediates,
             tree,
             local_coms: std::iter::once(DVec3::ZERO)
                 .chain(model.bodies.iter().map(|b| b.com))
@@ -444,31 +597,74 @@ impl RapierModel {
             .collect()
     }
 
-    /// Angular velocity and velocity of the body-frame origin (ground frame) of every tree body.
+    /// Angular velocity and velocity of the body-frame origin (ground frame) of every tree body
+    /// (rad/s, m/s), from the multibody's generalised velocities.
     pub fn body_velocities(&self) -> Vec<(DVec3, DVec3)> {
         self.bodies
             .iter()
             .map(|h| {
-                let rb = &self.world.bodies[*h];
-                let w = rb.angvel();
-                let origin = rb.position().translation;
-                (w, rb.linvel() + w.cross(origin - rb.center_of_mass()))
+                let (w, v_com, com) = self.velocity_of(*h);
+                let origin = self.world.bodies[*h].position().translation;
+                (w, v_com + w.cross(origin - com))
             })
             .collect()
     }
 
-    /// Value of a one-coordinate joint's coordinate (rad or m) from rapier's joint coordinate.
+    /// Angular velocity (rad/s), COM velocity (m/s) and COM (m) of rigid body `h` in ground.
+    ///
+    /// Rapier 0.36 does not write a multibody's final generalised velocities back to its rigid
+    /// bodies on the last substep of a step (their `linvel`/`angvel` lag one substep: 3/4 of the
+    /// step's velocity change with the default 4 substeps), so a multibody link's velocity is
+    /// formed here as body Jacobian × generalised velocity (Jacobian and COM at the final pose).
+    fn velocity_of(&self, h: RigidBodyHandle) -> (DVec3, DVec3, DVec3) {
+        let rb = &self.world.bodies[h];
+        let com = rb
+            .position()
+            .transform_point(rb.mass_properties().local_mprops.local_com);
+        let from_multibody = self
+            .world
+            .multibody_joints
+            .rigid_body_link(h)
+            .and_then(|link| {
+                let mb = self.world.multibody_joints.get_multibody(link.multibody)?;
+                let jac = mb.body_jacobian(link.id);
+                let qd = mb.generalized_velocity();
+                (jac.nrows() == 6 && jac.ncols() == qd.nrows()).then(|| {
+                    let v = jac * qd;
+                    (DVec3::new(v[3], v[4], v[5]), DVec3::new(v[0], v[1], v[2]))
+                })
+            });
+        let (w, v) = from_multibody.unwrap_or((rb.angvel(), rb.linvel()));
+        (w, v, com)
+    }
+
+    /// Value of a one-coordinate joint's coordinate (rad or m) from rapier's joint coordinate;
+    /// for a [`JointMapping::RevoluteChain`], its outer coordinate. `None` for other joints or an
+    /// index out of range.
     pub fn joint_coordinate(&self, joint: usize) -> Option<f64> {
-        let mj = &self.joints[joint];
-        let (k, s) = mj.dof?;
-        let (mb, link) = self.world.multibody_joints.get(mj.handle)?;
-        let coords = mb.link(link)?.joint().coords();
-        let axis = if mj.mapping == JointMapping::Revolute {
-            3
-        } else {
-            0
+        self.joint_coordinates(joint)?.first().map(|(_, v)| *v)
+    }
+
+    /// (model coordinate, value in rad or m) of every coordinate of joint `joint` that rapier
+    /// carries as a one-axis joint: one for a revolute or prismatic joint, two (outer, inner) for
+    /// a [`JointMapping::RevoluteChain`]; `None` for other joints or an index out of range.
+    pub fn joint_coordinates(&self, joint: usize) -> Option<Vec<(usize, f64)>> {
+        let mj = self.joints.get(joint)?;
+        let read = |handle: MultibodyJointHandle, k: usize, s: f64, axis: usize| {
+            let (mb, link) = self.world.multibody_joints.get(handle)?;
+            let coords = mb.link(link)?.joint().coords();
+            Some((k, self.q0[k] + coords[axis] / s))
         };
-        Some(self.q0[k] + coords[axis] / s)
+        let (k, s) = mj.dof?;
+        match mj.mapping {
+            JointMapping::Prismatic => Some(vec![read(mj.handle, k, s, 0)?]),
+            JointMapping::Revolute => Some(vec![read(mj.handle, k, s, 3)?]),
+            JointMapping::RevoluteChain => {
+                let (ki, si, hi) = mj.inner?;
+                Some(vec![read(mj.handle, k, s, 3)?, read(hi, ki, si, 3)?])
+            }
+            _ => None,
+        }
     }
 
     /// Engine coordinate rates (rad/s or m/s, model order; 0 for frozen coordinates) that best
@@ -518,23 +714,36 @@ impl RapierModel {
             .fold(0.0, f64::max)
     }
 
-    /// Total mechanical energy (J): kinetic energy of every body plus potential energy of
-    /// `gravity` (m/s², ground frame).
+    /// Total mechanical energy (J): kinetic energy of every body (the intermediate bodies of
+    /// two-rotation joints included) plus potential energy of `gravity` (m/s², ground frame) of
+    /// the model bodies (intermediate bodies feel no gravity).
     pub fn mechanical_energy(&self, gravity: DVec3) -> f64 {
-        self.bodies[1..]
-            .iter()
+        self.energy_of(self.bodies[1..].iter(), gravity) + self.intermediate_kinetic_energy()
+    }
+
+    /// Kinetic energy (J) of the intermediate bodies of two-rotation joints alone: what the
+    /// two-revolute mapping adds to the model's motion (compare with [`Self::mechanical_energy`]).
+    pub fn intermediate_kinetic_energy(&self) -> f64 {
+        self.energy_of(self.intermediates.iter(), DVec3::ZERO)
+    }
+
+    fn energy_of<'a>(
+        &self,
+        handles: impl Iterator<Item = &'a RigidBodyHandle>,
+        gravity: DVec3,
+    ) -> f64 {
+        handles
             .map(|h| {
                 let rb = &self.world.bodies[*h];
                 let m = rb.mass();
-                let w = rb.angvel();
+                let (w, v, com) = self.velocity_of(*h);
                 let inertia = rb
                     .mass_properties()
                     .local_mprops
                     .reconstruct_inertia_matrix();
                 let r = DMat3::from_quat(rb.position().rotation);
                 let i_world = r * inertia * r.transpose();
-                0.5 * m * rb.linvel().length_squared() + 0.5 * w.dot(i_world * w)
-                    - m * gravity.dot(rb.center_of_mass())
+                0.5 * m * v.length_squared() + 0.5 * w.dot(i_world * w) - m * gravity.dot(com)
             })
             .sum()
     }

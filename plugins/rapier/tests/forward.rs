@@ -313,6 +313,15 @@ fn ostrich_replay_loads_balance_every_unlocked_coordinate() {
         dt: 1e-4,
         ..BuildOptions::default()
     };
+    // The swing leg's 2-DOF ankle (L_ankle_angle, L_ankle_abduction) is two hinges in series.
+    let rm = RapierModel::new(&model, &q, &options).unwrap();
+    let ankle = rm.joints.iter().find(|j| j.name == "L_ankle").unwrap();
+    assert_eq!(ankle.mapping, JointMapping::RevoluteChain);
+    let named = |k: usize| model.coordinates[k].name.as_str();
+    assert_eq!(
+        (named(ankle.dof.unwrap().0), named(ankle.inner.unwrap().0)),
+        ("L_ankle_angle", "L_ankle_abduction")
+    );
     let ok = initial_accelerations(&model, &q, &loads, &options).unwrap();
     assert!(
         ok.max_abs < EQUILIBRIUM_TOLERANCE,
