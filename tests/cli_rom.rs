@@ -513,3 +513,59 @@ fn write_ranges_exports_the_suggested_ranges_and_keeps_the_others() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--write-ranges"));
 }
+
+#[test]
+fn hip_neutral_contacts_and_articular_refinements_are_reported() {
+    // With the triangles within 40 mm of the hip centre left out, the neutral pose still
+    // interpenetrates: the femur's cranial trochanteric crest grazes the pelvis ~62 mm cranial of
+    // the hip centre (6 triangle pairs), which the summary reports.
+    let (v, _) = rom("R_hip", &["--ignore-within", "0.04"]);
+    assert_eq!(v["neutral_viable"], false);
+    let c = &v["neutral_contacts"];
+    assert_eq!(num(&c["triangle_pairs"]), 6.0, "{c:#}");
+    assert!(num(&c["min_distance_from_centre_m"]) > 0.06, "{c:#}");
+    assert!(num(&c["max_distance_from_centre_m"]) < 0.065, "{c:#}");
+    let far = c["farthest_in_parent_body_m"].as_array().expect("point");
+    assert!((num(&far[0]) - 0.062).abs() < 0.003, "{c:#}");
+    // Leaving out everything within 65 mm frees the neutral pose.
+    let (v, _) = rom("R_hip", &["--ignore-within", "0.065"]);
+    assert_eq!(v["neutral_viable"], true);
+    assert_eq!(num(&v["neutral_contacts"]["triangle_pairs"]), 0.0);
+    // --articular 0.01 picks femur vertices up to 80 mm from the centre; --articular-radius keeps
+    // the femoral head; --articular-target sets Demuth's d_t and the bound 1.07·d_t.
+    let (all, _) = rom("R_hip", &["--ignore-within", "0.04", "--articular", "0.01"]);
+    let (head, _) = rom(
+        "R_hip",
+        &[
+            "--ignore-within",
+            "0.04",
+            "--articular",
+            "0.01",
+            "--articular-radius",
+            "0.03",
+            "--articular-target",
+            "0.0127",
+        ],
+    );
+    let (na, nh) = (
+        num(&all["articular"]["vertices"]),
+        num(&head["articular"]["vertices"]),
+    );
+    assert!(nh > 0.0 && nh < na, "{na} {nh}");
+    assert!((num(&head["articular"]["target_m"]) - 0.0127).abs() < 1e-12);
+    assert!((num(&head["articular"]["bounds_m"][1]) - 1.07 * 0.0127).abs() < 1e-12);
+    let d0 = num(&all["articular"]["neutral_mean_distance_m"]);
+    assert!((num(&all["articular"]["bounds_m"][1]) - 1.07 * d0).abs() < 1e-12);
+    // the looser, Demuth-style target disarticulates fewer poses
+    assert!(num(&head["disarticulated"]) < num(&all["disarticulated"]));
+    // the refinements need --articular and positive distances
+    for extra in [
+        &["--articular-radius", "0.03"][..],
+        &["--articular", "0.01", "--articular-target", "0"][..],
+    ] {
+        let mut args = vec!["rom", "scenes/ostrich", "--joint", "R_hip", "--step", "90"];
+        args.extend_from_slice(extra);
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+    }
+}

@@ -88,6 +88,20 @@ pub struct RomArgs {
     /// articulation criterion.
     #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pub articular: Option<f64>,
+    /// With --articular: keep only the child's articular vertices within this distance (m) of the
+    /// joint centre, so that non-articular parts that happen to lie near the parent bone in the
+    /// neutral pose are not counted (the ostrich femur's trochanteric crest lies 40–80 mm from
+    /// the hip centre within 10 mm of the pelvis; e.g. 0.03 keeps the femoral head). Default: no
+    /// limit.
+    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
+    pub articular_radius: Option<f64>,
+    /// With --articular: Demuth et al.'s target spacing d_t (m; they take half the radius of a
+    /// sphere fitted to the parent's articular surface): the joint counts as articulated while the
+    /// mean articular distance is ≤ 1.07 × d_t, and --translations aims at d_t. Default: d_t =
+    /// the neutral spacing of the model, which for a bone-only model with a thin neutral gap
+    /// leaves a tolerance of a fraction of a millimetre.
+    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
+    pub articular_target: Option<f64>,
     /// Optimise the joint translation of every pose (Demuth et al. 2025): the child bone may
     /// shift inside a box of ±--translation-box metres to minimise the articular proximity and
     /// congruency cost without interpenetration; a pose is viable when such a translation keeps
@@ -152,6 +166,23 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             "--articular must be a distance > 0 in metres, got {d}"
         )));
     }
+    for (flag, v) in [
+        ("--articular-radius", args.articular_radius),
+        ("--articular-target", args.articular_target),
+    ] {
+        if let Some(v) = v {
+            if args.articular.is_none() {
+                return Err(CliError::user(format!(
+                    "{flag} needs --articular METRES (it refines the articulation criterion)"
+                )));
+            }
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CliError::user(format!(
+                    "{flag} must be a distance > 0 in metres, got {v}"
+                )));
+            }
+        }
+    }
     let translations = if args.translations {
         if args.articular.is_none() {
             return Err(CliError::user(
@@ -182,13 +213,29 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         Some(p) => Recording::open(&RecordingSink::File(p.clone()), "paleomech_rom")
             .map_err(|e| CliError::user(format!("--rrd: {e}")))?,
     };
-    let prepared = prepare_joint(
+    let prepared = prepare_joint_with(
         model,
         joint,
         args.ignore_within,
-        args.articular,
+        args.articular.map(|within| ArticularOptions {
+            within,
+            radius: args.articular_radius,
+            target: args.articular_target,
+        }),
         translations,
     )?;
+    let neutral_contacts = neutral_contacts(&prepared);
+    let articular_summary = prepared.joint.articular().map(|a| {
+        json!({
+            "vertices": a.vertices.len(),
+            "within_m": args.articular,
+            "radius_m": args.articular_radius,
+            "neutral_mean_distance_m": a.neutral_mean,
+            "target_m": a.target,
+            "target_from": if args.articular_target.is_some() { "--articular-target" } else { "neutral mean distance" },
+            "bounds_m": [a.lower, a.upper],
+        })
+    });
     let (rom_joint, ignored) = (prepared.joint, prepared.ignored_triangles);
     let prepare_seconds = prepare.elapsed().as_secs_f64();
 
@@ -259,8 +306,8 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             jcs.axes_info[2].describe(joint)
         ),
         "criterion": match (args.articular.is_some(), translations.is_some()) {
-            (true, true) => "per pose, the child's translation within the box minimising Demuth et al.'s proximity + congruency cost without interpenetration; viable when one was found and the joint is articulated there (mean articular distance ≤ 1.07 × neutral)",
-            (true, false) => "no interpenetration of the bone meshes, and articulated (mean articular distance ≤ 1.07 × neutral, Demuth et al.)",
+            (true, true) => "per pose, the child's translation within the box minimising Demuth et al.'s proximity + congruency cost without interpenetration; viable when one was found and the joint is articulated there (mean articular distance ≤ 1.07 × d_t, d_t = --articular-target or the neutral mean distance)",
+            (true, false) => "no interpenetration of the bone meshes, and articulated (mean articular distance ≤ 1.07 × d_t, d_t = --articular-target or the neutral mean distance; Demuth et al.)",
             _ => "interpenetration of the bone meshes only (no articulation criterion)",
         },
         "translations": translations.map(|h| json!({
@@ -275,6 +322,8 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         "penetrating": s.penetrating,
         "disarticulated": s.disarticulated,
         "articular_within_m": args.articular,
+        "articular": articular_summary,
+        "neutral_contacts": neutral_contacts,
         "seconds": s.seconds,
         "poses_per_second": s.poses_per_second,
         "prepare_seconds": prepare_seconds,
@@ -552,6 +601,8 @@ pub struct PreparedJoint {
     pub joint: RomJoint,
     /// Triangles left out by `ignore_within`: [parent, child].
     pub ignored_triangles: [usize; 2],
+    /// The proximal JCS frame in the parent body frame (origin: the joint centre).
+    pub proximal_frame: AnatomicalFrame,
 }
 
 /// Builds the [`RomJoint`] of `joint` as `paleomech rom` does: the parent and child bodies'
@@ -569,6 +620,36 @@ pub fn prepare_joint(
     joint: &Joint,
     ignore_within: f64,
     articular: Option<f64>,
+    translations: Option<f64>,
+) -> Result<PreparedJoint, CliError> {
+    let articular = articular.map(|within| ArticularOptions {
+        within,
+        radius: None,
+        target: None,
+    });
+    prepare_joint_with(model, joint, ignore_within, articular, translations)
+}
+
+/// The articulation criterion of `paleomech rom` (--articular, --articular-radius,
+/// --articular-target), metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArticularOptions {
+    /// Child vertices within this distance of the parent bone in the neutral pose are articular.
+    pub within: f64,
+    /// Only those within this distance of the joint centre (None: any).
+    pub radius: Option<f64>,
+    /// Demuth et al.'s target spacing d_t (None: the neutral mean distance).
+    pub target: Option<f64>,
+}
+
+/// [`prepare_joint`] with the whole articulation criterion: as there, with the articular vertices
+/// limited to `articular.radius` of the joint centre and the bounds and the translation cost
+/// referred to `articular.target` when given.
+pub fn prepare_joint_with(
+    model: &Model,
+    joint: &Joint,
+    ignore_within: f64,
+    articular: Option<ArticularOptions>,
     translations: Option<f64>,
 ) -> Result<PreparedJoint, CliError> {
     let jcs = JcsMapping::of(joint)?;
@@ -595,8 +676,14 @@ pub fn prepare_joint(
     };
     // The articular distances are measured to the whole parent bone, including the articular
     // triangles that `ignore_within` leaves out of the collision test.
-    let mut spec = articular
-        .map(|d| ArticularSpec::demuth(ArticularSelection::NeutralProximity { max_distance: d }));
+    let mut spec = articular.map(|a| {
+        let mut spec = ArticularSpec::demuth(ArticularSelection::NeutralProximity {
+            max_distance: a.within,
+        });
+        spec.max_radius = a.radius;
+        spec.target = a.target;
+        spec
+    });
     if let Some(spec) = &mut spec
         && ignore_within > 0.0
     {
@@ -630,6 +717,33 @@ pub fn prepare_joint(
     Ok(PreparedJoint {
         joint,
         ignored_triangles,
+        proximal_frame,
+    })
+}
+
+/// Where the bones touch or cross in the neutral pose (the triangles the collision test keeps):
+/// the number of triangle pairs, the range of distances of the contacts from the joint centre
+/// and the farthest contact in the parent body frame (metres). `null` fields when the neutral
+/// pose is free of contact.
+fn neutral_contacts(prepared: &PreparedJoint) -> Value {
+    let contacts = prepared.joint.contacts(&DMat3::IDENTITY);
+    let f = &prepared.proximal_frame;
+    let centre = |t: &[DVec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+    let mut near: Option<f64> = None;
+    let mut far: Option<(f64, DVec3)> = None;
+    for (p, c) in &contacts {
+        let x = (centre(p) + centre(c)) * 0.5;
+        let r = x.length();
+        near = Some(near.map_or(r, |n: f64| n.min(r)));
+        if far.is_none_or(|(fr, _)| r > fr) {
+            far = Some((r, x));
+        }
+    }
+    json!({
+        "triangle_pairs": contacts.len(),
+        "min_distance_from_centre_m": near,
+        "max_distance_from_centre_m": far.map(|(r, _)| r),
+        "farthest_in_parent_body_m": far.map(|(_, x)| (f.origin + f.rotation * x).to_array()),
     })
 }
 

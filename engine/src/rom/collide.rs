@@ -185,6 +185,58 @@ pub fn meshes_intersect(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> bool {
     false
 }
 
+/// Every pair of triangles (one of `a`, one of `b` placed by `map`) that touch or cross, as the
+/// two triangles in `a`'s frame: the contacts behind a `true` of [`meshes_intersect`], for
+/// reporting where two bones interpenetrate. Order: traversal order (deterministic).
+pub fn intersecting_triangles(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> Vec<(Tri, Tri)> {
+    let r = map.rotation;
+    let abs_r = DMat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
+    let mut out = Vec::new();
+    let mut stack: Vec<(u32, u32)> = vec![(0, 0)];
+    while let Some((ia, ib)) = stack.pop() {
+        let na = &a.nodes[ia as usize];
+        let nb = &b.nodes[ib as usize];
+        let c = r * nb.centre + map.translation;
+        let h = abs_r * nb.half;
+        let d = (c - na.centre).abs();
+        if d.x > na.half.x + h.x || d.y > na.half.y + h.y || d.z > na.half.z + h.z {
+            continue;
+        }
+        match (na.count > 0, nb.count > 0) {
+            (true, true) => {
+                let ta = &a.tris[na.first as usize..(na.first + na.count) as usize];
+                let tb = &b.tris[nb.first as usize..(nb.first + nb.count) as usize];
+                for t in tb {
+                    let moved = t.map(|v| r * v + map.translation);
+                    for s in ta {
+                        if triangles_intersect(s, &moved) {
+                            out.push((*s, moved));
+                        }
+                    }
+                }
+            }
+            (true, false) => {
+                stack.push((ia, nb.first));
+                stack.push((ia, nb.right));
+            }
+            (false, true) => {
+                stack.push((na.first, ib));
+                stack.push((na.right, ib));
+            }
+            (false, false) => {
+                if na.half.length_squared() >= nb.half.length_squared() {
+                    stack.push((na.first, ib));
+                    stack.push((na.right, ib));
+                } else {
+                    stack.push((ia, nb.first));
+                    stack.push((ia, nb.right));
+                }
+            }
+        }
+    }
+    out
+}
+
 #[inline]
 fn interval(t: &Tri, axis: DVec3) -> (f64, f64) {
     let p0 = t[0].dot(axis);

@@ -248,6 +248,8 @@ fn disarticulation_follows_mean_distance_rule() {
         slack: 0.0,
         grid_cells: 64,
         proximal_surface: None,
+        max_radius: None,
+        target: None,
     };
     let j = joint(&plate, &patch, Some(&spec));
     let a = j.articular().unwrap();
@@ -502,6 +504,8 @@ fn translation_search_matches_closed_form_on_plate_and_patch() {
         slack: 0.0,
         grid_cells: 128,
         proximal_surface: None,
+        max_radius: None,
+        target: None,
     };
     let bones = JointBones {
         proximal_mesh: &plate,
@@ -677,4 +681,85 @@ fn articular_distances_use_the_given_proximal_surface() {
     // collision is still against the plate g below: flexion by −5° puts the far corners under it
     let r = DMat3::from_rotation_z((-5f64).to_radians());
     assert_eq!(other.classify(&r), PoseVerdict::Penetrating);
+}
+
+#[test]
+fn articular_target_and_radius_set_the_bounds_and_the_vertices() {
+    // Plate top at y = −g, patch corners at x = 0.5 and 1.5: rotating by φ about z lifts a
+    // corner at x by x·sin φ, so d̄ = g + x̄·sin φ.
+    let g = 0.1;
+    let (plate, patch) = plate_and_patch(g);
+    let grid = RomGrid::new(
+        AxisRange::new("flexion", -10.0, 30.0, 1.0).unwrap(),
+        AxisRange::new("abduction", 0.0, 0.0, 1.0).unwrap(),
+        AxisRange::new("rotation", 0.0, 0.0, 1.0).unwrap(),
+    )
+    .unwrap();
+    // Demuth's target d_t = 0.2 instead of d₀ = 0.1: d̄ ≤ 1.07·0.2 ⇔ sin φ ≤ 0.114 (φ ≤ 6.55°);
+    // with d₀ the map ends at 0° (see disarticulation_follows_mean_distance_rule).
+    let mut spec = ArticularSpec::demuth(ArticularSelection::Indices(vec![0, 1, 2, 3]));
+    spec.target = Some(0.2);
+    let j = joint(&plate, &patch, Some(&spec));
+    let a = j.articular().unwrap();
+    assert!((a.neutral_mean - g).abs() < 1e-9);
+    assert!((a.target - 0.2).abs() < 1e-12);
+    assert!((a.upper - 1.07 * 0.2).abs() < 1e-12);
+    // the translation cost aims at d_t: C(0) = (g − d_t)² at the neutral pose (no variance)
+    assert!((a.cost(&DMat3::IDENTITY, DVec3::ZERO) - 0.01).abs() < 1e-9);
+    let e = map_rom(&j, &grid, MapOptions::default())
+        .summary
+        .extremes
+        .unwrap();
+    assert_eq!((e.flexion.min_deg, e.flexion.max_deg), (-3.0, 6.0));
+    // max_radius keeps the two corners at |x| = 0.707 (not those at 1.58): x̄ = 0.5, so
+    // d̄ ≤ 1.07·g ⇔ sin φ ≤ 0.014 (φ ≤ 0.80°)
+    let mut near = ArticularSpec::demuth(ArticularSelection::Indices(vec![0, 1, 2, 3]));
+    near.max_radius = Some(1.2);
+    let j = joint(&plate, &patch, Some(&near));
+    assert_eq!(j.articular().unwrap().vertices.len(), 2);
+    // and d_t = 0.2 with them: sin φ ≤ 0.228 (φ ≤ 13.2°)
+    near.target = Some(0.2);
+    let e = map_rom(
+        &joint(&plate, &patch, Some(&near)),
+        &grid,
+        MapOptions::default(),
+    )
+    .summary
+    .extremes
+    .unwrap();
+    assert_eq!((e.flexion.min_deg, e.flexion.max_deg), (-3.0, 13.0));
+    // bad values are errors naming the setting
+    let bones = JointBones {
+        proximal_mesh: &plate,
+        proximal_frame: IDENTITY_FRAME,
+        distal_mesh: &patch,
+        distal_frame: IDENTITY_FRAME,
+    };
+    for (r, t) in [(Some(0.0), None), (None, Some(-1.0)), (Some(0.1), None)] {
+        let mut bad = ArticularSpec::demuth(ArticularSelection::Indices(vec![0, 1, 2, 3]));
+        bad.max_radius = r;
+        bad.target = t;
+        assert!(matches!(
+            RomJoint::new(&bones, Some(&bad)),
+            Err(RomError::BadArticular { .. })
+        ));
+    }
+}
+
+#[test]
+fn contacts_list_the_touching_triangles() {
+    // the plate's top at y = −g; the patch tilted by −10° dips its far edge below it
+    let g = 0.1;
+    let (plate, patch) = plate_and_patch(g);
+    let j = joint(&plate, &patch, None);
+    assert!(j.contacts(&DMat3::IDENTITY).is_empty());
+    let r = DMat3::from_rotation_z((-10.0f64).to_radians());
+    let c = j.contacts(&r);
+    assert!(j.penetrates(&r));
+    assert!(!c.is_empty());
+    for (p, d) in &c {
+        // the plate's top triangles and the patch's triangles, all below y = −g somewhere
+        assert!(p.iter().any(|v| (v.y + g).abs() < 1e-12));
+        assert!(d.iter().any(|v| v.y < -g));
+    }
 }

@@ -3,11 +3,11 @@
 //! translation t of the distal bone (proximal joint frame, mesh unit) inside the box
 //! |tᵢ| ≤ `half_width` that minimises
 //!
-//! C(t) = (d̄(t) − d₀)² + mean_v (d_v(t) − d̄(t))²
+//! C(t) = (d̄(t) − d_t)² + mean_v (d_v(t) − d̄(t))²
 //!
 //! (joint proximity + congruency; d_v(t) = distance of the articular vertex R·x_v + t to the
-//! proximal mesh, d̄ their mean, d₀ the neutral mean spacing, which plays the role of Demuth's
-//! target d_t), subject to no interpenetration of the bone meshes.
+//! proximal mesh, d̄ their mean, d_t Demuth's target spacing: by default the neutral
+//! mean spacing d₀, else [`super::ArticularSpec::target`]), subject to no interpenetration of the bone meshes.
 //!
 //! The search is a deterministic, derivative-free compass (coordinate pattern) search with an
 //! extreme barrier for the constraint:

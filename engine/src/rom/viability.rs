@@ -15,8 +15,11 @@
 //!    the distal articular vertices, of the unsigned distance from R·x_v to the proximal mesh, and
 //!    d₀ = d̄(I) the neutral (articulated) spacing, the pose is articulated when
 //!    `min_ratio·d₀ ≤ d̄(R) ≤ max_ratio·d₀ + slack`. Defaults: `min_ratio` 0, `max_ratio` 1.07,
-//!    `slack` 0. Deviation from Demuth: d_t is the neutral spacing of the given model, not
-//!    half the radius of a sphere fitted to the proximal articular surface.
+//!    `slack` 0. By default d_t is the neutral spacing d₀ of the given model (a deviation from
+//!    Demuth, who takes half the radius of a sphere fitted to the proximal articular surface);
+//!    [`ArticularSpec::target`] sets d_t explicitly (then d₀ in the bounds reads d_t), and
+//!    [`ArticularSpec::max_radius`] limits the articular vertices to a ball about the joint
+//!    centre.
 //!
 //! By default the joint centre stays where the model puts it (no translation). A joint built with
 //! [`RomJoint::with_translations`] instead optimises, for every rotation, the translation t of the
@@ -40,7 +43,7 @@ use parry3d_f64::shape::TriMesh as ParryMesh;
 use rayon::prelude::*;
 
 use super::RomError;
-use super::collide::{MeshBvh, RigidMap, Tri, meshes_intersect};
+use super::collide::{MeshBvh, RigidMap, Tri, intersecting_triangles, meshes_intersect};
 use super::translation::{TranslationSearch, search_translation};
 use crate::geometry::acs::{AnatomicalFrame, check_rotation};
 use crate::geometry::mesh::TriMesh;
@@ -92,6 +95,16 @@ pub struct ArticularSpec {
     /// whole proximal bone when the articular triangles were left out of the collision test.
     /// `None`: the proximal collision mesh.
     pub proximal_surface: Option<TriMesh>,
+    /// Keep only articular vertices within this distance (mesh unit, > 0) of the joint centre,
+    /// so that a proximity selection does not pick up non-articular parts of the distal bone that
+    /// happen to lie near the proximal bone (e.g. the ostrich femur's trochanteric crest 40–80 mm
+    /// from the hip centre). `None`: no limit.
+    pub max_radius: Option<f64>,
+    /// Demuth et al.'s target spacing d_t (mesh unit, > 0; they take half the radius of a sphere
+    /// fitted to the proximal articular surface): the bounds become `min_ratio·d_t ≤ d̄ ≤
+    /// max_ratio·d_t + slack` and the translation cost aims at d_t. `None`: d_t = d₀, the neutral
+    /// spacing of the model.
+    pub target: Option<f64>,
 }
 
 impl ArticularSpec {
@@ -104,6 +117,8 @@ impl ArticularSpec {
             slack: 0.0,
             grid_cells: 64,
             proximal_surface: None,
+            max_radius: None,
+            target: None,
         }
     }
 }
@@ -166,6 +181,9 @@ pub struct ArticularCriterion {
     pub vertices: Vec<DVec3>,
     /// Neutral mean spacing d₀ (mesh unit), from the distance grid.
     pub neutral_mean: f64,
+    /// Target spacing d_t (mesh unit) of the bounds and the translation cost: the spec's
+    /// `target`, else d₀.
+    pub target: f64,
     /// Lower bound on d̄ (mesh unit).
     pub lower: f64,
     /// Upper bound on d̄ (mesh unit).
@@ -199,10 +217,10 @@ impl ArticularCriterion {
         (mean, (sum2 / n - mean * mean).max(0.0))
     }
 
-    /// Demuth et al.'s cost C = (d̄ − d₀)² + var(d) (mesh unit²) at `rotation`, `translation`.
+    /// Demuth et al.'s cost C = (d̄ − d_t)² + var(d) (mesh unit²) at `rotation`, `translation`.
     pub fn cost(&self, rotation: &DMat3, translation: DVec3) -> f64 {
         let (mean, var) = self.distance_stats(rotation, translation);
-        (mean - self.neutral_mean).powi(2) + var
+        (mean - self.target).powi(2) + var
     }
 }
 
@@ -434,6 +452,20 @@ impl RomJoint {
         .unwrap_or(true)
     }
 
+    /// The pairs of collision triangles (proximal, distal; proximal joint frame, mesh unit) that
+    /// touch or cross with the distal bone rotated by `rotation` about the joint centre: where
+    /// [`RomJoint::penetrates`] finds contact (e.g. in the neutral pose, `DMat3::IDENTITY`).
+    pub fn contacts(&self, rotation: &DMat3) -> Vec<([DVec3; 3], [DVec3; 3])> {
+        intersecting_triangles(
+            &self.proximal,
+            &self.distal,
+            &RigidMap {
+                rotation: *rotation,
+                translation: DVec3::ZERO,
+            },
+        )
+    }
+
     /// The translation search, when the joint optimises translations.
     pub fn translation_search(&self) -> Option<&TranslationSearch> {
         self.translation.as_ref()
@@ -567,9 +599,21 @@ fn build_articular(
                 .collect()
         }
     };
+    let vertices = match spec.max_radius {
+        None => vertices,
+        Some(r) if r.is_finite() && r > 0.0 => {
+            vertices.into_iter().filter(|v| v.length() <= r).collect()
+        }
+        Some(r) => return Err(bad(format!("max_radius {r} must be finite and > 0"))),
+    };
+    if let Some(t) = spec.target
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(bad(format!("target spacing {t} must be finite and > 0")));
+    }
     if vertices.is_empty() {
         return Err(bad(
-            "no articular vertices selected; give vertex indices or increase max_distance".into(),
+            "no articular vertices selected; give vertex indices or increase max_distance (or max_radius)".into(),
         ));
     }
     let reach = vertices.iter().map(|v| v.length()).fold(0.0, f64::max) + extra_reach;
@@ -580,13 +624,15 @@ fn build_articular(
     let mut a = ArticularCriterion {
         vertices,
         neutral_mean: 0.0,
+        target: 0.0,
         lower: 0.0,
         upper: 0.0,
         field,
     };
     let d0 = a.mean_distance(&DMat3::IDENTITY);
     a.neutral_mean = d0;
-    a.lower = spec.min_ratio * d0;
-    a.upper = spec.max_ratio * d0 + spec.slack;
+    a.target = spec.target.unwrap_or(d0);
+    a.lower = spec.min_ratio * a.target;
+    a.upper = spec.max_ratio * a.target + spec.slack;
     Ok(a)
 }
