@@ -46,7 +46,7 @@ def main():
     t0 = time.time()
     used = []
     for q in poses:
-        u, _, _ = go.evaluate(model, state, coords, muscles, q)
+        u, _, _, _ = go.evaluate(model, state, coords, muscles, q)
         used.append(u)
     t_osim = time.time() - t0
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:

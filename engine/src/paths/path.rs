@@ -55,6 +55,9 @@ struct CompiledPoint {
 
 #[derive(Debug, Clone)]
 struct CompiledWrap {
+    /// An inactive surface never wraps, but still counts as one of the path's wraps (OpenSim:
+    /// the multi-wrap passes and the cylinder refinement depend on the PathWrap count).
+    active: bool,
     body: usize,
     /// Wrap frame → body frame.
     pose: DAffine3,
@@ -206,9 +209,6 @@ impl PathModel {
                     .iter()
                     .find(|s| s.name == w.surface)
                     .ok_or_else(|| err(format!("wraps over unknown surface '{}'", w.surface)))?;
-                if !surface.active {
-                    continue;
-                }
                 let body = model.body_index(&surface.body).ok_or_else(|| {
                     err(format!(
                         "surface '{}' is on unknown body '{}'",
@@ -232,6 +232,7 @@ impl PathModel {
                     }
                 };
                 wraps.push(CompiledWrap {
+                    active: surface.active,
                     body,
                     pose: surface.offset.to_affine(),
                     shape: surface.shape,
@@ -371,6 +372,10 @@ impl PathModel {
                 );
                 arcs[w].clear();
                 wrap_lengths[w] = 0.0;
+                if !wrap.active {
+                    status[w] = WrapStatus::NoWrap;
+                    continue;
+                }
                 let x_gw = poses[wrap.body] * wrap.pose;
                 let x_wg = x_gw.inverse();
                 // Current-list indices spanned by the wrap's range of defined points.

@@ -12,10 +12,12 @@ use super::wrap_sphere::{
     opensim_axis_sign, side_direction, wrap_circle_2d,
 };
 
-/// OpenSim's tangency threshold for the spiral refinement, rad (0.1°; the source comment says 1°).
-pub const TANGENCY_THRESHOLD: f64 = 0.1 * std::f64::consts::PI / 180.0;
-/// OpenSim's maximum number of tangency refinement restarts.
-pub const MAX_TANGENCY_ITERATIONS: usize = 100;
+/// Convergence of the tangency refinement: |axial offset| of both tangent points, m.
+pub const TANGENCY_TOLERANCE: f64 = 1e-13;
+/// Newton steps of the tangency refinement before falling back to OpenSim's own update.
+const TANGENCY_NEWTON_STEPS: usize = 30;
+/// Iterations of OpenSim's update (r += 1.5·offset) in the fallback.
+const TANGENCY_FALLBACK_ITERATIONS: usize = 10_000;
 
 /// Validates a wrap cylinder: `radius` and `length` (m) must be finite and > 0.
 ///
@@ -122,23 +124,100 @@ impl Spiral {
     }
 }
 
-/// OpenSim `_adjust_tangent_point`: if the angles of (r1 − pt1) and (w1 − r1) with the axis
-/// differ by more than 0.1°, move r1 by 1.5× towards the intersection and return true.
-fn adjust_tangent_point(pt1: DVec3, r1: &mut DVec3, w1: DVec3) -> bool {
-    let dn = DVec3::Z;
-    let pr = (*r1 - pt1).normalize_or_zero();
-    let rw = (w1 - *r1).normalize_or_zero();
-    let alpha = pr.dot(dn).clamp(-1.0, 1.0).acos();
-    let omega = rw.dot(dn).clamp(-1.0, 1.0).acos();
-    if (alpha - omega).abs() > TANGENCY_THRESHOLD {
-        let p1a = *r1 + (pt1 - *r1).dot(dn) * dn;
-        let w1a = *r1 + (w1 - *r1).dot(dn) * dn;
-        if let Some((_, _, int2)) = intersect_lines(pt1, w1, p1a, w1a) {
-            *r1 += 1.5 * (int2 - *r1);
-            return true;
+/// OpenSim `_adjust_tangent_point`'s target: the axial offset (m) from r to the point where the
+/// line pt → w passes the axis-parallel line through r (0 when the two lines are parallel).
+/// OpenSim moves r by 1.5× this offset; r is tangent (in OpenSim's sense) when it is 0.
+fn tangency_offset(pt: DVec3, r: DVec3, w: DVec3) -> f64 {
+    let p_a = DVec3::new(r.x, r.y, pt.z);
+    let w_a = DVec3::new(r.x, r.y, w.z);
+    intersect_lines(pt, w, p_a, w_a).map_or(0.0, |(_, _, int)| int.z - r.z)
+}
+
+/// Tangency offsets of r1 (height z1) and r2 (height z2), measured as `_make_spiral_path` does:
+/// against the spiral points at t = 1/n and 1 − 1/n, n = ⌊spiral length / 2 mm⌋. `None` when
+/// n < 2 (OpenSim then never refines).
+fn tangency_offsets(
+    p1: DVec3,
+    p2: DVec3,
+    r1: DVec3,
+    r2: DVec3,
+    z: [f64; 2],
+    radius: f64,
+    long_wrap: bool,
+) -> Option<[f64; 2]> {
+    let (r1, r2) = (r1.truncate().extend(z[0]), r2.truncate().extend(z[1]));
+    let sp = Spiral::new(r1, r2, radius, long_wrap);
+    let n = (sp.length() / 0.002) as usize;
+    if n < 2 {
+        return None;
+    }
+    let t = 1.0 / n as f64;
+    Some([
+        tangency_offset(p1, r1, sp.point(t)),
+        tangency_offset(p2, r2, sp.point(1.0 - t)),
+    ])
+}
+
+/// OpenSim's spiral tangency refinement driven to convergence: the heights of r1 and r2 at
+/// which both tangency offsets vanish (the fixed point of OpenSim's update r += 1.5·offset),
+/// by Newton's method with a forward-difference Jacobian (step 1e-8 m), falling back to
+/// OpenSim's update itself if Newton does not converge. Plane positions are kept.
+///
+/// Inputs: end points and preliminary tangent points (wrap frame, m), radius (m), long-wrap
+/// flag. Output: the refined (r1, r2); unchanged when the spiral is shorter than 4 mm.
+fn refine_tangent_heights(
+    p1: DVec3,
+    p2: DVec3,
+    r1: DVec3,
+    r2: DVec3,
+    radius: f64,
+    long_wrap: bool,
+) -> (DVec3, DVec3) {
+    let offsets = |z: [f64; 2]| tangency_offsets(p1, p2, r1, r2, z, radius, long_wrap);
+    let converged = |g: [f64; 2]| g[0].abs().max(g[1].abs()) <= TANGENCY_TOLERANCE;
+    let done = |z: [f64; 2]| (r1.truncate().extend(z[0]), r2.truncate().extend(z[1]));
+    let mut z = [r1.z, r2.z];
+    let Some(mut g) = offsets(z) else {
+        return (r1, r2);
+    };
+    let h = 1e-8;
+    for _ in 0..TANGENCY_NEWTON_STEPS {
+        if converged(g) {
+            return done(z);
+        }
+        let (Some(ga), Some(gb)) = (offsets([z[0] + h, z[1]]), offsets([z[0], z[1] + h])) else {
+            break;
+        };
+        // J = ∂g/∂z − I is the Jacobian of the residual g(z) (g already is int − z).
+        let j = [
+            [(ga[0] - g[0]) / h, (gb[0] - g[0]) / h],
+            [(ga[1] - g[1]) / h, (gb[1] - g[1]) / h],
+        ];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if !(det.abs() > 1e-300 && det.is_finite()) {
+            break;
+        }
+        let dz = [
+            -(j[1][1] * g[0] - j[0][1] * g[1]) / det,
+            -(-j[1][0] * g[0] + j[0][0] * g[1]) / det,
+        ];
+        let next = [z[0] + dz[0], z[1] + dz[1]];
+        match offsets(next) {
+            Some(gn) if gn.iter().all(|v| v.is_finite()) => (z, g) = (next, gn),
+            _ => break,
         }
     }
-    false
+    for _ in 0..TANGENCY_FALLBACK_ITERATIONS {
+        if converged(g) {
+            break;
+        }
+        let next = [z[0] + 1.5 * g[0], z[1] + 1.5 * g[1]];
+        match offsets(next) {
+            Some(gn) if gn.iter().all(|v| v.is_finite()) => (z, g) = (next, gn),
+            _ => break,
+        }
+    }
+    done(z)
 }
 
 /// Helix display points from a spiral, ≥ 8 points, ends included.
@@ -165,12 +244,17 @@ fn spiral_points(sp: &Spiral, length: f64) -> Vec<DVec3> {
 /// slides r1, r2 along ±10·ẑ onto the plane (p1, p2, apex); `NoWrap` when both r1.z and r2.z are
 /// beyond ±length/2; wrap_length = sqrt((Rθ)² + Δz²) (θ → 2π − θ for a long wrap).
 ///
-/// `refine_tangency`: OpenSim's spiral tangency refinement (at the second 2 mm sample, compare
-/// the angles with the axis of p→r and r→w; if they differ by more than 0.1°, move r by 1.5×
-/// the intersection offset and restart, at most 100 times). In OpenSim 4.6 this runs only when
+/// `refine_tangency`: OpenSim's spiral tangency refinement, which in OpenSim 4.6 runs only when
 /// the path has more than one PathWrap (`!singleWrap`, checked in `_make_spiral_path`): pass
-/// `false` for a path whose only wrap object is this cylinder (this is what reproduces the
-/// oracles), `true` otherwise.
+/// `false` for a path whose only wrap object is this cylinder (this reproduces the oracles to
+/// 1e-15), `true` otherwise. OpenSim slides r1 and r2 along the axis: at the second 2 mm spiral
+/// sample w it compares the angles with the axis of p→r and r→w and, above 0.1°, moves r by
+/// 1.5× the offset to where the line p→w passes r's axial line, restarting at most 100 times.
+/// A literal port of that loop stops elsewhere in the 0.1° band than OpenSim 4.6 does; this
+/// port drives the same offsets to zero instead ([`refine_tangent_heights`]). Measured against
+/// OpenSim 4.6 (max |Δ moment arm|, m): Rajagopal gastrocnemii 4.0e-5 literal → 1.5e-5
+/// converged, arm26 TRIlong 4.0e-6 → 8.2e-7; exact helix tangency instead (the unrolled
+/// straight line) gave 1.5e-5 and 3.7e-4, so OpenSim's results sit nearest this fixed point.
 ///
 /// Where OpenSim's source reads uninitialised or NaN values (segment parallel to the axis,
 /// degenerate apex plane) this port takes the branch those values lead to: no slide, and for a
@@ -349,24 +433,11 @@ pub fn wrap_cylinder_opensim(
         return no_wrap();
     }
 
-    // _make_spiral_path with the optional tangency refinement.
-    let mut iterations = 0;
-    let spiral = loop {
-        let sp = Spiral::new(r1, r2, radius, long_wrap);
-        let n = (sp.length() / 0.002) as usize;
-        if refine_tangency && n >= 2 && iterations < MAX_TANGENCY_ITERATIONS {
-            let t = 1.0 / n as f64;
-            let w1 = sp.point(t);
-            let adj1 = adjust_tangent_point(p1, &mut r1, w1);
-            let w2 = sp.point(1.0 - t);
-            let adj2 = adjust_tangent_point(p2, &mut r2, w2);
-            if adj1 || adj2 {
-                iterations += 1;
-                continue;
-            }
-        }
-        break sp;
-    };
+    // _make_spiral_path; its tangency refinement driven to convergence.
+    if refine_tangency {
+        (r1, r2) = refine_tangent_heights(p1, p2, r1, r2, radius, long_wrap);
+    }
+    let spiral = Spiral::new(r1, r2, radius, long_wrap);
     let wrap_length = spiral.length();
     if !wrap_length.is_finite() || !all_finite(&[r1, r2]) {
         return no_wrap();
@@ -576,6 +647,77 @@ mod tests {
             (l - AXIAL_L).abs() < 1e-4 && (l - GEO_L).abs() < 1e-4,
             "refined L {l}"
         );
+    }
+
+    /// OpenSim 4.6 (Python API), recorded 2026-12-15: a PathActuator between these two points
+    /// (the Rajagopal gasmed_r ends at random pose 0, in the frame of GasMed_at_shank_r) over
+    /// a cylinder of radius 0.055 m, length 1 m, quadrant −y, plus a second PathWrap that never
+    /// touches the path (so OpenSim refines the tangency). OpenSim's tangent heights and length:
+    const RAJAGOPAL_P1: DVec3 = DVec3::new(
+        0.09942835643478944,
+        -0.016115165518284767,
+        0.00035237036528482,
+    );
+    const RAJAGOPAL_P2: DVec3 = DVec3::new(
+        -0.30796201161172243,
+        -0.016534674632457915,
+        0.04088587837041001,
+    );
+    const OPENSIM_REFINED_Z: [f64; 2] = [0.0085395, 0.0114793];
+    const OPENSIM_REFINED_L: f64 = 0.419651156437;
+    /// The same without the second PathWrap (no refinement): OpenSim's heights and length.
+    const OPENSIM_SINGLE_Z: [f64; 2] = [0.00784722, 0.01072648];
+    const OPENSIM_SINGLE_L: f64 = 0.419654763198;
+
+    #[test]
+    fn refinement_converges_to_opensims_fixed_point() {
+        let cyl = WrapCylinder {
+            radius: 0.055,
+            length: 1.0,
+        };
+        let (p1, p2) = (RAJAGOPAL_P1, RAJAGOPAL_P2);
+        let single = wrap_cylinder_opensim(p1, p2, &cyl, side("-y"), None, false);
+        close(single.r1.z, OPENSIM_SINGLE_Z[0], 1e-8, "single r1.z");
+        close(single.r2.z, OPENSIM_SINGLE_Z[1], 1e-8, "single r2.z");
+        close(
+            single.path_length(p1, p2),
+            OPENSIM_SINGLE_L,
+            1e-11,
+            "single L",
+        );
+        let refined = wrap_cylinder_opensim(p1, p2, &cyl, side("-y"), None, true);
+        // The fixed point of OpenSim's update: both tangency offsets vanish.
+        let g = tangency_offsets(
+            p1,
+            p2,
+            refined.r1,
+            refined.r2,
+            [refined.r1.z, refined.r2.z],
+            cyl.radius,
+            false,
+        )
+        .expect("a 30 mm spiral is refined");
+        assert!(
+            g[0].abs().max(g[1].abs()) <= TANGENCY_TOLERANCE,
+            "offsets {g:?}"
+        );
+        // Plane positions are kept; OpenSim stops within its 0.1° band of this point.
+        close(
+            refined.r1.truncate().distance(single.r1.truncate()),
+            0.0,
+            1e-15,
+            "r1 xy",
+        );
+        close(refined.r1.z, OPENSIM_REFINED_Z[0], 5e-6, "refined r1.z");
+        close(refined.r2.z, OPENSIM_REFINED_Z[1], 5e-5, "refined r2.z");
+        close(
+            refined.path_length(p1, p2),
+            OPENSIM_REFINED_L,
+            1e-7,
+            "refined L",
+        );
+        // And the refinement shortens the path, as tangency should.
+        assert!(refined.path_length(p1, p2) < single.path_length(p1, p2));
     }
 
     #[test]

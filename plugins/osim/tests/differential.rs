@@ -11,7 +11,7 @@
 //! coordinates are not compared (OpenSim reports them about the dependent coordinate alone; the
 //! engine folds them into the independent one).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -22,20 +22,42 @@ use serde_json::Value;
 
 const STRAIGHT_TOL: f64 = 1e-6;
 
-/// Models whose comparison is known to exceed the tolerance (see docs/validation.md): the
-/// Rajagopal gastrocnemii (cylinder + ellipsoid wraps, Δr ≈ 1–4e-5 m), arm26 TRIlong
-/// (three wraps), and the ostrich: in its running frames lengths agree to 1.3e-5 m (R_ILFB)
-/// and moment arms to ~2e-4 m, while at random poses spanning the full coordinate ranges
-/// (often anatomically impossible) some distal toe-flexor paths differ by metres (OpenSim's
-/// R_FPD3 reaches 14 m at one pose). They are compared and reported, and the test fails if one
-/// of them gets *worse* than the maximum recorded here, or if any other model fails at all.
-/// (model, max |ΔL| m, max |Δr| m) recorded on 2026-12-15 with OpenSim 4.6.
-const KNOWN_DISAGREEMENTS: [(&str, f64, f64); 3] = [
-    ("Rajagopal2016", 6.1e-3, 5.8e-4),
-    ("arm26", 4.7e-3, 3.6e-3),
-    ("Rankin2016_Ostrich", 21.9, 0.23),
+/// Models whose comparison is known to exceed the tolerance, each for a stated cause (the
+/// per-muscle table in docs/validation.md shows the evidence):
+/// - Rajagopal gaslat (two cylinders): moment arms up to 1.5e-5 m at random poses, lengths
+///   ≤ 1.2e-7 m. Our moment arm equals −∂L/∂q of our length to 2e-8, OpenSim's differs from it
+///   by 1.5e-5: OpenSim stops its cylinder tangency refinement within 0.1° of tangency.
+/// - arm26 TRIlong (three wraps): only at the poses where OpenSim's getLength is stale (see
+///   STALE_PATH_THRESHOLD); there our length differs from OpenSim's own current path by up to
+///   6.5e-5 m (with three wraps its final path is itself assembled from stale tangent points).
+/// - the ostrich: R_FCM's moving points (OpenSim's computeMomentArm drops a MovingPathPoint's own
+///   motion, 6.6e-2 m); in the running frames the multi-cylinder muscles' moment arms differ by
+///   3–8e-5 m while ours match −∂L/∂q of our length to ≤ 1e-5 m and lengths agree to 1e-5 m;
+///   R_ILFB over its torus, 2e-4 m (the torus path is not smooth enough for a finite-difference
+///   check); and at uniform-random poses over the full coordinate ranges (often anatomically
+///   impossible) some toe-flexor paths differ by metres (OpenSim's R_FPD3 reaches 14 m).
+///
+/// The test fails if one of them gets *worse* than recorded here, or if any other model fails.
+/// (model, max |ΔL| m, max |Δr| m, max |ΔL| vs OpenSim's current path at stale poses m),
+/// recorded on 2026-12-15 with OpenSim 4.6.
+const KNOWN_DISAGREEMENTS: [(&str, f64, f64, f64); 3] = [
+    ("Rajagopal2016", 1.3e-7, 1.5e-5, 3.0e-7),
+    ("arm26", 1.2e-8, 9.0e-7, 6.6e-5),
+    ("Rankin2016_Ostrich", 21.9, 0.23, 5.0e-8),
 ];
 const WRAPPED_TOL: f64 = 1e-5;
+
+/// OpenSim 4.6 defect (found here): for a muscle with more than one PathWrap, `getLength`
+/// measures the straight segments between the wrap tangent points of an *earlier* multi-wrap
+/// pass (the points' cached ground locations are not refreshed between passes) while adding the
+/// final passes' wrap-arc lengths, so it is not the length of the path that `getCurrentPath`
+/// reports (Rajagopal gasmed_r at random pose 3: getLength 0.452914 m, its own current path
+/// 0.456368 m; ours 0.456368 m). `computeMomentArm` uses the same stale points: its unit-tension
+/// forces no longer balance, giving nonzero moment arms about the pelvis for a femur-to-calcaneus
+/// muscle. Where the oracle's current-path length (`path_length`, multi-wrap muscles only)
+/// differs from getLength by more than this (m), our length is compared with the current path
+/// and OpenSim's moment arms are not compared.
+const STALE_PATH_THRESHOLD: f64 = 1e-9;
 
 const MODELS: [(&str, &str); 5] = [
     ("Rajagopal2016", "tests/data/opensim/Rajagopal2016.osim"),
@@ -91,6 +113,47 @@ fn floats(v: &Value) -> Vec<f64> {
         .unwrap_or_default()
 }
 
+/// Comparisons of one muscle over tolerance: counts and maxima (m).
+#[derive(Default)]
+struct OverTolerance {
+    comparisons: usize,
+    max_l: f64,
+    max_r: f64,
+    /// The same maxima over motion frames only.
+    motion_max_l: f64,
+    motion_max_r: f64,
+    /// Over the moment arms over tolerance: max |ours − (−∂L/∂q)| and max |OpenSim − (−∂L/∂q)|,
+    /// with −∂L/∂q from central differences of our length, m.
+    ours_vs_fd: f64,
+    opensim_vs_fd: f64,
+    /// The same over motion frames only.
+    motion_ours_vs_fd: f64,
+    motion_opensim_vs_fd: f64,
+    /// Coordinates of the moment arms over tolerance.
+    coordinates: BTreeSet<String>,
+    random_poses: BTreeSet<String>,
+    motion_frames: BTreeSet<String>,
+}
+
+impl OverTolerance {
+    fn add(&mut self, label: &Value, dl: f64, dr: f64, coordinate: Option<&str>) {
+        self.comparisons += 1;
+        self.max_l = self.max_l.max(dl);
+        self.max_r = self.max_r.max(dr);
+        if let Some(c) = coordinate {
+            self.coordinates.insert(c.to_string());
+        }
+        let label = label.as_str().unwrap_or_default().to_string();
+        if label.starts_with("random") {
+            self.random_poses.insert(label);
+        } else {
+            self.motion_max_l = self.motion_max_l.max(dl);
+            self.motion_max_r = self.motion_max_r.max(dr);
+            self.motion_frames.insert(label);
+        }
+    }
+}
+
 struct Row {
     model: String,
     poses: usize,
@@ -101,6 +164,12 @@ struct Row {
     max_r: f64,
     med_r: f64,
     worst_r: String,
+    /// Muscles with comparisons over tolerance.
+    over: BTreeMap<String, OverTolerance>,
+    /// (pose, muscle) pairs where OpenSim's getLength is not the length of its own current path.
+    stale: usize,
+    /// Max |L − OpenSim's current-path length| over those pairs, m.
+    max_stale: f64,
     failures: Vec<String>,
 }
 
@@ -157,6 +226,8 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
     let mut worst_l = (0.0, String::new());
     let mut worst_r = (0.0, String::new());
     let mut failures = Vec::new();
+    let mut stale = Vec::new();
+    let mut over: BTreeMap<String, OverTolerance> = BTreeMap::new();
     let poses = json["poses"].as_array().expect("poses");
     for p in poses {
         let qj = floats(&p["q"]);
@@ -166,15 +237,39 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
         }
         let res = pm.evaluate(&q, &mut history);
         let lengths = floats(&p["length"]);
+        let path_lengths = p["path_length"].as_array();
         let arms = p["moment_arm"].as_array().expect("moment_arm");
         for (j, &mi) in midx.iter().enumerate() {
             let (tol, class) = tolerance(&model, mi);
+            // OpenSim's own current path, where it records one (multi-wrap muscles).
+            let opensim_path = path_lengths.and_then(|v| v.get(j)).and_then(Value::as_f64);
+            if let Some(path_length) = opensim_path
+                && (path_length - lengths[j]).abs() > STALE_PATH_THRESHOLD
+            {
+                // OpenSim's getLength is not the length of its own path here (stale tangent
+                // points, see STALE_PATH_THRESHOLD): compare with the path, skip its moment arms.
+                let d = (res[mi].length - path_length).abs();
+                stale.push(d);
+                if d > tol {
+                    over.entry(mnames[j].clone())
+                        .or_default()
+                        .add(&p["label"], d, 0.0, None);
+                    failures.push(format!(
+                        "{name} {} ({class}) at {}: length {:.9} vs OpenSim's current path {path_length:.9} (getLength {:.9}; |Δ| = {d:.2e} > {tol:.0e})",
+                        mnames[j], p["label"], res[mi].length, lengths[j]
+                    ));
+                }
+                continue;
+            }
             let d = (res[mi].length - lengths[j]).abs();
             el.push(d);
             if d > worst_l.0 {
                 worst_l = (d, mnames[j].clone());
             }
             if d > tol {
+                over.entry(mnames[j].clone())
+                    .or_default()
+                    .add(&p["label"], d, 0.0, None);
                 failures.push(format!(
                     "{name} {} ({class}) at {}: length {:.9} vs OpenSim {:.9} (|Δ| = {d:.2e} > {tol:.0e})",
                     mnames[j], p["label"], res[mi].length, lengths[j]
@@ -191,6 +286,22 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
                     worst_r = (d, format!("{} / {}", mnames[j], cnames[k]));
                 }
                 if d > tol {
+                    let o = over.entry(mnames[j].clone()).or_default();
+                    o.add(&p["label"], 0.0, d, Some(&cnames[k]));
+                    // Which side is −∂L/∂q? Central differences of our length (h = 1e-6).
+                    let fd = pm.geometric_moment_arm(mi, &q, cidx[k], 1e-6, &history);
+                    let ours = (res[mi].moment_arms[cidx[k]] - fd).abs();
+                    let theirs = (rv - fd).abs();
+                    o.ours_vs_fd = o.ours_vs_fd.max(ours);
+                    o.opensim_vs_fd = o.opensim_vs_fd.max(theirs);
+                    if !p["label"]
+                        .as_str()
+                        .unwrap_or_default()
+                        .starts_with("random")
+                    {
+                        o.motion_ours_vs_fd = o.motion_ours_vs_fd.max(ours);
+                        o.motion_opensim_vs_fd = o.motion_opensim_vs_fd.max(theirs);
+                    }
                     failures.push(format!(
                         "{name} {} / {} ({class}) at {}: moment arm {:.9} vs OpenSim {:.9} (|Δ| = {d:.2e} > {tol:.0e})",
                         mnames[j], cnames[k], p["label"], res[mi].moment_arms[cidx[k]], rv
@@ -209,6 +320,9 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
         max_r: worst_r.0,
         med_r: median(&mut er),
         worst_r: worst_r.1,
+        over,
+        stale: stale.len(),
+        max_stale: stale.iter().copied().fold(0.0, f64::max),
         failures,
     }
 }
@@ -246,12 +360,20 @@ fn lengths_and_moment_arms_match_opensim() {
     doc.push_str(
         "(translational coordinates). Coupler-dependent coordinates are not compared.\n\n",
     );
-    doc.push_str("| model | poses | muscles | max abs ΔL | median abs ΔL | worst muscle (L) | max abs Δr | median abs Δr | worst muscle / coordinate (r) | over tolerance |\n");
-    doc.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    doc.push_str(
+        "Where OpenSim's `getLength` is not the length of its own current path (an OpenSim 4.6\n",
+    );
+    doc.push_str("multi-wrap defect: stale tangent points of an earlier wrapping pass; see\n");
+    doc.push_str(
+        "`STALE_PATH_THRESHOLD` in the test), our length is compared with OpenSim's current path\n",
+    );
+    doc.push_str("(`getCurrentPath`) and its moment arms are not compared: column \"stale\".\n\n");
+    doc.push_str("| model | poses | muscles | max abs ΔL | median abs ΔL | worst muscle (L) | max abs Δr | median abs Δr | worst muscle / coordinate (r) | stale: pairs, max abs ΔL vs current path | over tolerance |\n");
+    doc.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &rows {
         let _ = writeln!(
             doc,
-            "| {} | {} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} | {} | {} |",
+            "| {} | {} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} | {} | {}, {:.2e} | {} |",
             r.model,
             r.poses,
             r.muscles,
@@ -261,19 +383,46 @@ fn lengths_and_moment_arms_match_opensim() {
             r.max_r,
             r.med_r,
             r.worst_r,
+            r.stale,
+            r.max_stale,
             r.failures.len()
         );
+    }
+    doc.push_str("\nMuscles with comparisons over tolerance (max abs ΔL and Δr over those comparisons, m; the\nposes are counted separately for uniform-random poses and motion frames):\n\n");
+    doc.push_str("The last two columns take −∂L/∂q from central differences (h = 1e-6) of *our* length at\nthe moment arms over tolerance: where ours matches it and OpenSim does not, while the lengths\nagree, the difference lies in OpenSim's computeMomentArm.\n\n");
+    doc.push_str("| model | muscle | comparisons | max abs ΔL | max abs Δr | random poses | motion frames | motion max abs ΔL | motion max abs Δr | coordinates (r) | max abs (ours − (−∂L/∂q)): all / motion | max abs (OpenSim − (−∂L/∂q)): all / motion |\n");
+    doc.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in &rows {
+        for (m, o) in &r.over {
+            let _ = writeln!(
+                doc,
+                "| {} | {m} | {} | {:.2e} | {:.2e} | {} | {} | {:.2e} | {:.2e} | {} | {:.2e} / {:.2e} | {:.2e} / {:.2e} |",
+                r.model,
+                o.comparisons,
+                o.max_l,
+                o.max_r,
+                o.random_poses.len(),
+                o.motion_frames.len(),
+                o.motion_max_l,
+                o.motion_max_r,
+                o.coordinates.iter().cloned().collect::<Vec<_>>().join(", "),
+                o.ours_vs_fd,
+                o.motion_ours_vs_fd,
+                o.opensim_vs_fd,
+                o.motion_opensim_vs_fd
+            );
+        }
     }
     let failures: Vec<&String> = rows.iter().flat_map(|r| &r.failures).collect();
     let known = |m: &str| KNOWN_DISAGREEMENTS.iter().find(|k| k.0 == m);
     let mut unexpected = Vec::new();
     for r in &rows {
         match known(&r.model) {
-            Some((_, max_l, max_r)) => {
-                if r.max_l > *max_l || r.max_r > *max_r {
+            Some((_, max_l, max_r, max_stale)) => {
+                if r.max_l > *max_l || r.max_r > *max_r || r.max_stale > *max_stale {
                     unexpected.push(format!(
-                        "{}: max ΔL {:.2e} / Δr {:.2e} worse than the recorded {max_l:.2e} / {max_r:.2e}",
-                        r.model, r.max_l, r.max_r
+                        "{}: max ΔL {:.2e} / Δr {:.2e} / stale-path ΔL {:.2e} worse than the recorded {max_l:.2e} / {max_r:.2e} / {max_stale:.2e}",
+                        r.model, r.max_l, r.max_r, r.max_stale
                     ));
                 }
             }
@@ -287,7 +436,7 @@ fn lengths_and_moment_arms_match_opensim() {
         );
         let _ = writeln!(
             doc,
-            "Known disagreements (open, not yet explained): {}.\n",
+            "Known disagreements (causes in `KNOWN_DISAGREEMENTS` in the test): {}.\n",
             KNOWN_DISAGREEMENTS
                 .iter()
                 .map(|k| k.0)

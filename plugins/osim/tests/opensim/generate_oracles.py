@@ -3,8 +3,9 @@
 For each shared model, writes <out>/<model>.json with the coordinate and muscle names, and for every
 pose (processed in file order: OpenSim's wrapping keeps a warm start from the previous pose) the
 coordinate values (SI), every muscle's getLength and every (muscle, coordinate)
-computeMomentArm. Poses: `--random` poses drawn uniformly inside the coordinate ranges with a
-fixed seed (locked coordinates stay at their default; coupled coordinates follow their coupler),
+computeMomentArm, and for muscles with more than one PathWrap the length of OpenSim's current
+path (`current_path_length`). Poses: `--random` poses drawn uniformly inside the coordinate
+ranges with a fixed seed (locked coordinates stay at their default; coupled coordinates follow their coupler),
 then, for the ostrich, every `--stride`-th frame of Ostrich_Run*.mot.
 
 Usage: python generate_oracles.py --repo /path/to/repo --out DIR [--random 50] [--stride 5]
@@ -58,17 +59,45 @@ def couplers(model):
     return out
 
 
-def evaluate(model, state, coords, muscles, q):
+def current_path_length(state, muscle):
+    """Length of the muscle's current path as OpenSim reports it (getCurrentPath): straight
+    segments between the points' locations in their parent frames, plus the stored wrap length
+    of every wrap arc (consecutive wrap points of one wrap object)."""
+    cp = muscle.getGeometryPath().getCurrentPath(state)
+    length, prev = 0.0, None
+    for i in range(cp.getSize()):
+        p = cp.get(i)
+        g = p.getParentFrame().findStationLocationInGround(state, p.getLocation(state))
+        g = (g[0], g[1], g[2])
+        w = osim.PathWrapPoint.safeDownCast(p)
+        if prev is not None:
+            pg, pw = prev
+            if w is not None and pw is not None and pw.getWrapObject() is not None and \
+                    w.getWrapObject() is not None and \
+                    pw.getWrapObject().getName() == w.getWrapObject().getName():
+                length += w.getWrapLength(state)
+            else:
+                length += math.dist(pg, g)
+        prev = (g, w)
+    return length
+
+
+def evaluate(model, state, coords, muscles, q, multi_wrap=None):
     """Sets q (OpenSim leaves locked coordinates at their locked value) and returns the
-    coordinates actually used, the lengths and the moment arms."""
+    coordinates actually used, the lengths, the moment arms and, for the muscles flagged in
+    `multi_wrap` (more than one PathWrap), the length of OpenSim's own current path (None for
+    the others). getLength and that path length differ when OpenSim 4.6 measures the straight
+    segments between stale tangent points of an earlier multi-wrap pass."""
     for c, v in zip(coords, q):
         if not c.getLocked(state):
             c.setValue(state, v, False)
     model.realizePosition(state)
     used = [c.getValue(state) for c in coords]
     lengths = [m.getLength(state) for m in muscles]
+    path_lengths = [current_path_length(state, m) if mw else None
+                    for m, mw in zip(muscles, multi_wrap or [False] * len(muscles))]
     arms = [[m.getGeometryPath().computeMomentArm(state, c) for c in coords] for m in muscles]
-    return used, lengths, arms
+    return used, lengths, arms, path_lengths
 
 
 def random_poses(model, coords, names, n, seed):
@@ -114,10 +143,12 @@ def run_model(repo, name, rel, motions, n_random, stride, seed):
                         v = math.radians(v)
                     q[i] = v
             poses.append(("%s t=%g" % (os.path.basename(mot), row[0]), q))
+    multi_wrap = [m.getGeometryPath().getWrapSet().getSize() > 1 for m in muscles]
     out_poses = []
     for label, q in poses:
-        used, lengths, arms = evaluate(model, state, coords, muscles, q)
-        out_poses.append({"label": label, "q": used, "length": lengths, "moment_arm": arms})
+        used, lengths, arms, path_lengths = evaluate(model, state, coords, muscles, q, multi_wrap)
+        out_poses.append({"label": label, "q": used, "length": lengths, "moment_arm": arms,
+                          "path_length": path_lengths})
     return {
         "model": name,
         "file": rel,

@@ -82,10 +82,11 @@ BALANCE = "R_hip_extension"
 UNBOUNDED_RESERVES = [
     "pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz",
     "L_hip_extension", "L_hip_abduction", "L_hip_rotation", "L_knee_angle", "L_knee_varus",
-    "L_knee_rotation", "L_ankle_angle", "L_mtp_angle",
+    "L_knee_rotation", "L_ankle_angle", "L_ankle_abduction", "L_mtp_angle",
 ]
-# Locked by the scene (`lock(...)` in scenes/ostrich/scene.rhai), so locked here too.
-SCENE_LOCKED = ["L_ankle_abduction"]
+# Locked by the scene (`lock(...)` in scenes/ostrich/scene.rhai), so locked here too (none since
+# the rapier plugin maps two-rotation joints; L_ankle_abduction was locked before).
+SCENE_LOCKED = []
 BOUNDED_RESERVES = {"R_mtp_angle": 738.0}
 FRAMES = 11
 DT = 0.01
