@@ -6,8 +6,10 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
+use paleomech_engine::geometry::mesh_io::read_mesh;
 use paleomech_engine::kinematics::functions::CoordinateFunction;
 use paleomech_engine::kinematics::joint::JointType;
+use paleomech_engine::model::validate::build_tree;
 use paleomech_engine::model::{CoordinateKind, PathPointKind, WrapShape};
 use paleomech_engine::paths::wrap::{Axis, EllipsoidMethod, WrapMode, WrapSide};
 use paleomech_osim::{WarningKind, describe_import, import_osim};
@@ -325,4 +327,83 @@ fn ostrich_constant_rotation_axes_and_torus() {
         .find(|c| c.name == "pelvis_tx")
         .unwrap();
     assert_eq!(tx.kind, CoordinateKind::Translational);
+}
+
+#[test]
+fn ostrich_hip_meshes_sit_in_ground_where_opensim_puts_them() {
+    // OpenSim 4.6 at the default state: for each mesh, Geometry::getFrame().getTransformInGround
+    // applied to the file's vertex scaled by get_scale_factors() (all 1 here). The pelvis mesh is
+    // on pelvis_geom_frame_1 (orientation -0.11 rad about x); each femur mesh is on its body,
+    // whose origin is the hip centre at z = ±0.0355 m. L_femur6.vtp is R_femur6.vtp mirrored
+    // z → -z vertex by vertex, so the femurs sit exactly mirrored; pelvis7.vtp itself is not
+    // symmetric (its left acetabulum lies ≈ 7 mm more lateral than the mirrored right one), which
+    // is why the two hips' neutral contacts differ.
+    let opensim: [(&str, &str, usize, [f64; 3]); 9] = [
+        (
+            "pelvis",
+            "pelvis7.vtp",
+            0,
+            [-0.37941, -0.09849441861227529, -0.008955576711182685],
+        ),
+        (
+            "pelvis",
+            "pelvis7.vtp",
+            9081,
+            [0.016887, 0.06557105588309678, 0.02502999976779465],
+        ),
+        (
+            "pelvis",
+            "pelvis7.vtp",
+            18162,
+            [0.11081, -0.0492925092349727, -0.0017543552434243605],
+        ),
+        ("R_femur", "R_femur6.vtp", 0, [-0.005744, -0.23993, 0.09534]),
+        (
+            "R_femur",
+            "R_femur6.vtp",
+            10623,
+            [-0.009889, -0.2098, 0.095492],
+        ),
+        (
+            "R_femur",
+            "R_femur6.vtp",
+            21246,
+            [0.025512, 0.005877, 0.049129],
+        ),
+        (
+            "L_femur",
+            "L_femur6.vtp",
+            0,
+            [-0.005744, -0.23993, -0.09534],
+        ),
+        (
+            "L_femur",
+            "L_femur6.vtp",
+            10623,
+            [-0.009889, -0.2098, -0.095492],
+        ),
+        (
+            "L_femur",
+            "L_femur6.vtp",
+            21246,
+            [0.025512, 0.005877, -0.049129],
+        ),
+    ];
+    let r = import_osim(&repo("scenes/ostrich/model/Rankin2016_Ostrich.osim")).unwrap();
+    let model = &r.model;
+    let tree = build_tree(model).unwrap();
+    let poses = tree.poses(&model.default_coordinates());
+    for (body, file, index, expected) in opensim {
+        let b = model.bodies.iter().find(|b| b.name == body).unwrap();
+        let m = b.meshes.iter().find(|m| m.declared == file).unwrap();
+        let mesh = read_mesh(&m.path).unwrap();
+        let body_pose = poses[model.body_index(body).unwrap()];
+        let local = mesh.vertices[index] * m.units.to_metres();
+        let got = body_pose.transform_point3(m.offset.to_affine().transform_point3(local));
+        let err = (got - DVec3::from_array(expected)).length();
+        assert!(
+            err < 1e-9,
+            "{file} vertex {index}: {got:?} vs OpenSim {expected:?} ({err:e} m)"
+        );
+    }
 }
