@@ -541,14 +541,7 @@ fn suggested_ranges(
             .iter()
             .filter(|t| !matches!(t.function, CoordinateFunction::Constant(_)))
             .collect();
-        let constant: f64 = a
-            .terms
-            .iter()
-            .filter_map(|t| match t.function {
-                CoordinateFunction::Constant(v) => Some(v),
-                _ => None,
-            })
-            .sum();
+        let constant = constant_offset(a);
         let extremes = e.map(|e| [e.flexion, e.abduction, e.rotation][k]);
         match (driven.as_slice(), extremes) {
             (_, None) => r.note = Some("no viable pose".into()),
@@ -876,14 +869,7 @@ impl AxisMap {
         let Some(c) = model.coordinates.iter().find(|c| &c.name == name) else {
             return (Some(name.clone()), None);
         };
-        let constant: f64 = a
-            .terms
-            .iter()
-            .filter_map(|t| match t.function {
-                CoordinateFunction::Constant(v) => Some(v),
-                _ => None,
-            })
-            .sum();
+        let constant = constant_offset(a);
         const SAMPLES: usize = 200;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..=SAMPLES {
@@ -963,4 +949,16 @@ fn drop_within(mesh: &mut TriMesh, frame: &AnatomicalFrame, radius: f64) -> usiz
     mesh.triangles
         .retain(|t| !t.iter().all(|i| near[*i as usize]));
     before - mesh.triangles.len()
+}
+
+/// Sum of the constant terms of a transform axis (rad or m): the axis's value that no
+/// coordinate drives.
+fn constant_offset(axis: &TransformAxis) -> f64 {
+    axis.terms
+        .iter()
+        .filter_map(|t| match t.function {
+            CoordinateFunction::Constant(v) => Some(v),
+            _ => None,
+        })
+        .sum()
 }

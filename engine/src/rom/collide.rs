@@ -12,6 +12,8 @@
 //! (checked in the tests of `viability.rs` on the ostrich hip); this version is faster for
 //! the ROM sweep because it prunes node pairs instead of triangle-vs-mesh queries.
 
+use std::ops::ControlFlow;
+
 use glam::{DMat3, DVec3};
 
 /// A triangle as three vertices.
@@ -135,6 +137,30 @@ pub struct RigidMap {
 
 /// True when mesh `b`, placed by `map` into the frame of mesh `a`, touches or crosses `a`.
 pub fn meshes_intersect(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> bool {
+    visit_contacts(a, b, map, |_, _| ControlFlow::Break(())).is_break()
+}
+
+/// Every pair of triangles (one of `a`, one of `b` placed by `map`) that touch or cross, as the
+/// two triangles in `a`'s frame: the contacts behind a `true` of [`meshes_intersect`], for
+/// reporting where two bones interpenetrate. Order: traversal order (deterministic).
+pub fn intersecting_triangles(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> Vec<(Tri, Tri)> {
+    let mut out = Vec::new();
+    let _ = visit_contacts(a, b, map, |s, t| {
+        out.push((*s, *t));
+        ControlFlow::<()>::Continue(())
+    });
+    out
+}
+
+/// Walks the two BVHs (boxes of `b` mapped by `map` into `a`'s frame, separating-axis test on
+/// the face normals of `a`'s boxes) and calls `f(triangle of a, triangle of b in a's frame)`
+/// for every intersecting pair, in a fixed traversal order, until `f` breaks.
+fn visit_contacts<B>(
+    a: &MeshBvh,
+    b: &MeshBvh,
+    map: &RigidMap,
+    mut f: impl FnMut(&Tri, &Tri) -> ControlFlow<B>,
+) -> ControlFlow<B> {
     let r = map.rotation;
     let abs_r = DMat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
     let mut stack: Vec<(u32, u32)> = Vec::with_capacity(64);
@@ -157,8 +183,10 @@ pub fn meshes_intersect(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> bool {
                     for (m, v) in moved.iter_mut().zip(t) {
                         *m = r * *v + map.translation;
                     }
-                    if ta.iter().any(|s| triangles_intersect(s, &moved)) {
-                        return true;
+                    for s in ta {
+                        if triangles_intersect(s, &moved) {
+                            f(s, &moved)?;
+                        }
                     }
                 }
             }
@@ -182,59 +210,7 @@ pub fn meshes_intersect(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> bool {
             }
         }
     }
-    false
-}
-
-/// Every pair of triangles (one of `a`, one of `b` placed by `map`) that touch or cross, as the
-/// two triangles in `a`'s frame: the contacts behind a `true` of [`meshes_intersect`], for
-/// reporting where two bones interpenetrate. Order: traversal order (deterministic).
-pub fn intersecting_triangles(a: &MeshBvh, b: &MeshBvh, map: &RigidMap) -> Vec<(Tri, Tri)> {
-    let r = map.rotation;
-    let abs_r = DMat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
-    let mut out = Vec::new();
-    let mut stack: Vec<(u32, u32)> = vec![(0, 0)];
-    while let Some((ia, ib)) = stack.pop() {
-        let na = &a.nodes[ia as usize];
-        let nb = &b.nodes[ib as usize];
-        let c = r * nb.centre + map.translation;
-        let h = abs_r * nb.half;
-        let d = (c - na.centre).abs();
-        if d.x > na.half.x + h.x || d.y > na.half.y + h.y || d.z > na.half.z + h.z {
-            continue;
-        }
-        match (na.count > 0, nb.count > 0) {
-            (true, true) => {
-                let ta = &a.tris[na.first as usize..(na.first + na.count) as usize];
-                let tb = &b.tris[nb.first as usize..(nb.first + nb.count) as usize];
-                for t in tb {
-                    let moved = t.map(|v| r * v + map.translation);
-                    for s in ta {
-                        if triangles_intersect(s, &moved) {
-                            out.push((*s, moved));
-                        }
-                    }
-                }
-            }
-            (true, false) => {
-                stack.push((ia, nb.first));
-                stack.push((ia, nb.right));
-            }
-            (false, true) => {
-                stack.push((na.first, ib));
-                stack.push((na.right, ib));
-            }
-            (false, false) => {
-                if na.half.length_squared() >= nb.half.length_squared() {
-                    stack.push((na.first, ib));
-                    stack.push((na.right, ib));
-                } else {
-                    stack.push((ia, nb.first));
-                    stack.push((ia, nb.right));
-                }
-            }
-        }
-    }
-    out
+    ControlFlow::Continue(())
 }
 
 #[inline]
