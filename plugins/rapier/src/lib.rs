@@ -17,14 +17,60 @@
 //! | none (Weld, or every coordinate locked)       | fixed                                  |
 //! | one pure rotation (Pin, or one left of a Ball)| revolute about that axis               |
 //! | one pure translation (Slider)                 | prismatic along that axis              |
+//! | one that rotates *and* translates (CustomJoint with spline rotations/translations of one coordinate, e.g. a walker knee), pitch ≤ [`BuildOptions::max_screw_pitch`] | revolute about the instantaneous screw axis at `q`, frozen there ([`JointMapping::FrozenScrewAxisRevolute`]) |
 //! | two pure rotations (Universal, a Jcs/Ball/CustomJoint with one left locked) | two revolutes in series through a light intermediate body |
 //! | three pure rotations (Ball, Jcs)              | spherical                              |
 //! | six (Free)                                    | free 6-DoF joint to the parent         |
 //!
 //! Rapier coordinate = s·(q − q₀) for a one-coordinate joint (s = |axis|, 1 for named joints),
 //! so the coordinate range becomes the rapier limit [s(lo − q₀), s(hi − q₀)]. Rapier's default
-//! joint damping (0.1 on angular DoFs) is removed. Coordinate couplers are not modelled: a
-//! dependent coordinate is frozen like a locked one.
+//! joint damping (0.1 on angular DoFs) is removed.
+//!
+//! # Coordinate couplers
+//! Rapier multibodies have no coupling constraints, so a coupler-dependent coordinate is frozen
+//! like a locked one (a joint driven only by dependent coordinates, such as Rajagopal's
+//! patellofemoral joint with `knee_angle_r_beta = f(knee_angle_r)`, is welded). What the loads
+//! on such a coupled body do through the dependent coordinate, Q_dep (for the patella: the
+//! quadriceps that wrap over it), reaches the independent coordinate as f'(q)·Q_dep, applied by
+//! [`HeldActuation::loads`] as a wrench on the independent coordinate's joint, so rapier's
+//! generalised forces at `q` equal the engine's total-derivative ones that static optimisation
+//! balances. Left out: the coupled body's motion relative to its welded parent, i.e. its
+//! inertia in that relative motion (the patella: 0.086 kg) — it changes the mass matrix, hence
+//! the accelerations of a solution that is not an equilibrium, not those of one that is; and
+//! during a replay the engine's paths keep the coupler while rapier's body does not move with
+//! it. [`generalised_forces`] and [`RapierModel::coordinate_rates`] use the engine's Jacobian
+//! with the dependent coordinates frozen likewise (identical to the engine's without couplers).
+//!
+//! # General one-coordinate twists: the frozen screw axis
+//! An OpenSim CustomJoint can drive rotations *and* translations with functions of one
+//! coordinate (Rajagopal's walker knee: flexion about x, spline ab/adduction and rotation, spline
+//! translations of the tibia). At `q` the child's joint frame M then moves with a general twist
+//! (ω, v) per unit rate (v: velocity of M's origin, both in M). Every twist is a screw: a
+//! rotation about the axis through M's origin + ω×v/|ω|² along ω/|ω|, plus a translation of
+//! pitch h = ω·v/|ω|² (m/rad) along that axis. Rapier has no helical multibody joint, so when
+//! |h| ≤ [`BuildOptions::max_screw_pitch`] (default 10⁻³ m/rad: at most 1 mm of axial travel
+//! per radian) the joint is built as a revolute about this *instantaneous screw axis at `q`*
+//! ([`JointMapping::FrozenScrewAxisRevolute`], rapier angle = |ω|·(q − q₀)); a larger pitch is
+//! refused with an error naming the joint, its coordinate and the pitch.
+//!
+//! What is exact and what is not:
+//! - At `q`, the child's angular velocity and the velocity of every point of its subtree are
+//!   the engine's up to the axial term h·ω (exactly the engine's when h = 0, e.g. any planar
+//!   rolling knee). The work that the left-out axial travel would do, h·ω·(net force on the
+//!   child's subtree, gravity included), is put back by [`RapierModel::set_loads`] as a couple
+//!   about the axis on child and parent (it does work on that coordinate only), so rapier's
+//!   generalised forces at `q` are the engine's: a correct static solution stays an equilibrium
+//!   (initial accelerations from rest ≈ 0). The mass matrix lacks the axial terms: m·h² on the
+//!   diagonal and O(m·h·v) couplings with the other coordinates, a relative error of order h/ℓ
+//!   (ℓ: distance of the subtree's mass from the axis) on the accelerations of a solution that
+//!   is *not* an equilibrium (3.9·10⁻⁴ for a 0.5 mm/rad pitch in `tests/screw_axis.rs`).
+//! - Away from `q` the motion is approximate: the axis stays where it was at `q` in the parent
+//!   and child frames, while the engine's screw axis moves with the coordinate (a rolling
+//!   contact, the spline rotations), and the axial travel is absent. The error grows with the
+//!   square of the coordinate change (for the rolling knee of `tests/screw_axis.rs`, 8 µm at the
+//!   shank's origin after 0.03 rad). The 50 ms drift of a replay (whose coordinates are read back
+//!   by least squares on the engine's Jacobian at the current engine coordinates) is therefore
+//!   an estimate, good while the drift is small; the initial accelerations are not affected.
 //!
 //! # Two rotational coordinates
 //! Rapier 0.36 multibody joints with exactly two free angular axes hit `todo!()`, and a
@@ -118,7 +164,29 @@ pub enum JointMapping {
     /// Two revolute joints in series through a light intermediate body (two rotational
     /// coordinates; see the crate docs).
     RevoluteChain,
+    /// One coordinate that both rotates and translates the joint frame (an OpenSim CustomJoint
+    /// whose rotations and translations are functions of one coordinate, e.g. Rajagopal's walker
+    /// knee): a revolute about the joint's *instantaneous screw axis at the build pose*, frozen
+    /// there. Exact to first order at the build pose (the Jacobian, hence initial accelerations
+    /// from rest); only approximate once the joint moves (see the crate docs, "General
+    /// one-coordinate twists").
+    FrozenScrewAxisRevolute,
     Free,
+}
+
+/// The instantaneous screw of a one-coordinate joint at the build pose, in the child's joint
+/// frame M (see [`JointMapping::FrozenScrewAxisRevolute`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScrewAxis {
+    /// Unit direction of the screw axis (M frame).
+    pub direction: DVec3,
+    /// Point of the axis nearest M's origin, from M's origin (M frame, m): ω×v/|ω|².
+    pub offset: DVec3,
+    /// Pitch ω·v/|ω|², m/rad: translation along the axis per radian of rotation, left out of
+    /// the rapier joint.
+    pub pitch: f64,
+    /// |ω| per unit coordinate rate (rad per rad, or rad per m for a translational coordinate).
+    pub rate: f64,
 }
 
 /// One model joint as built in rapier.
@@ -141,6 +209,8 @@ pub struct MappedJoint {
     pub inner: Option<(usize, f64, MultibodyJointHandle)>,
     /// For a [`JointMapping::RevoluteChain`]: the light intermediate body.
     pub intermediate: Option<RigidBodyHandle>,
+    /// For a [`JointMapping::FrozenScrewAxisRevolute`]: the screw it was built about.
+    pub screw: Option<ScrewAxis>,
 }
 
 /// Options of [`RapierModel::new`].
@@ -159,6 +229,11 @@ pub struct BuildOptions {
     /// ([`JointMapping::RevoluteChain`]) as a fraction of the child's mass and mean principal
     /// inertia (dimensionless, default 10⁻⁶; floored at `min_mass` and `min_inertia`).
     pub intermediate_mass_fraction: f64,
+    /// Largest |pitch| (m/rad) of a one-coordinate joint whose twist both rotates and
+    /// translates that is still built as a [`JointMapping::FrozenScrewAxisRevolute`] (default
+    /// 10⁻³ m/rad: at most 1 mm of travel along the axis per radian is left out); a larger pitch
+    /// is refused.
+    pub max_screw_pitch: f64,
 }
 
 impl Default for BuildOptions {
@@ -169,6 +244,7 @@ impl Default for BuildOptions {
             min_inertia: 1e-9,
             min_mass: 1e-6,
             intermediate_mass_fraction: 1e-6,
+            max_screw_pitch: 1e-3,
         }
     }
 }
@@ -209,6 +285,23 @@ pub struct RapierModel {
     tree: KinematicTree,
     /// COM of every tree body in its body frame (0 for ground).
     local_coms: Vec<DVec3>,
+    /// Every [`JointMapping::FrozenScrewAxisRevolute`]: its pitch compensation.
+    pitch_compensations: Vec<PitchCompensation>,
+}
+
+/// What a frozen screw axis leaves out of the generalised force on its coordinate: the travel
+/// h·ω per unit rate along the axis of every body of the child's subtree would do the work
+/// h·ω·(net force on the subtree) (see the crate docs).
+#[derive(Debug, Clone)]
+struct PitchCompensation {
+    /// Pitch, m/rad.
+    pitch: f64,
+    /// ω per unit coordinate rate in the child body frame.
+    axis_in_child: DVec3,
+    child: usize,
+    parent: usize,
+    /// Tree bodies of the child's subtree (the child included).
+    subtree: Vec<usize>,
 }
 
 /// Skew part of a 3×3 matrix as a vector: vee(W) with W·v = w×v.
@@ -247,6 +340,41 @@ fn body_twist(
 ) -> (DVec3, DVec3) {
     let d = &partials[b][k];
     (vee(d.matrix * poses[b].matrix3.transpose()), d.translation)
+}
+
+/// d(X_G,body)/dq_k as rapier has them: the engine's [`KinematicTree::pose_partials`] with the
+/// coupler chain rule taken out again, i.e. with every coupler-dependent coordinate frozen (rapier
+/// welds a joint driven only by dependent coordinates, such as Rajagopal's patellofemoral joint).
+/// Without couplers this is the engine's Jacobian.
+fn frozen_partials(
+    tree: &KinematicTree,
+    q: &[f64],
+    poses: &[DAffine3],
+) -> Vec<Vec<paleomech_engine::kinematics::spatial_transform::AffineDerivative>> {
+    let mut d = tree.pose_partials(q, poses);
+    for c in tree.couplers() {
+        let slope = c.function.value_and_slope(q[c.independent]).1;
+        for body in d.iter_mut() {
+            let dep = body[c.dependent];
+            let ind = &mut body[c.independent];
+            ind.matrix -= dep.matrix * slope;
+            ind.translation -= dep.translation * slope;
+        }
+    }
+    d
+}
+
+/// The instantaneous screw of the twist (angular velocity `w` ≠ 0, velocity `v` of the frame
+/// origin, both per unit coordinate rate, in one frame): direction ω/|ω|, the axis point nearest
+/// the origin ω×v/|ω|² (velocity there hω, along the axis), pitch h = ω·v/|ω|² (m/rad).
+fn screw_axis(w: DVec3, v: DVec3) -> ScrewAxis {
+    let rate = w.length();
+    ScrewAxis {
+        direction: w / rate,
+        offset: w.cross(v) / (rate * rate),
+        pitch: w.dot(v) / (rate * rate),
+        rate,
+    }
 }
 
 /// Mass properties of the intermediate body of a two-rotation joint whose child is `child`: COM
@@ -427,9 +555,11 @@ impl RapierModel {
                     handle,
                     inner: Some((ki, si, inner_handle)),
                     intermediate: Some(mid),
+                    screw: None,
                 });
                 continue;
             }
+            let mut screw = None;
             let (mapping, axis, dof) = match coords.len() {
                 0 => (JointMapping::Fixed, DVec3::X, None),
                 1 => {
@@ -446,10 +576,28 @@ impl RapierModel {
                             v / v.length(),
                             Some((coords[0], v.length())),
                         )
+                    } else if w.length() > eps {
+                        let s = screw_axis(w, v);
+                        if s.pitch.is_nan() || s.pitch.abs() > options.max_screw_pitch {
+                            return Err(unsupported(&format!(
+                                "its one coordinate '{}' both rotates and translates the joint \
+                                 frame with a screw pitch of {:.3e} m/rad at this pose, above the \
+                                 {:.1e} m/rad that a revolute about the instantaneous screw axis \
+                                 may leave out",
+                                model.coordinates[coords[0]].name, s.pitch, options.max_screw_pitch
+                            )));
+                        }
+                        screw = Some(s);
+                        (
+                            JointMapping::FrozenScrewAxisRevolute,
+                            s.direction,
+                            Some((coords[0], s.rate)),
+                        )
                     } else {
-                        return Err(unsupported(
-                            "its one coordinate both rotates and translates the joint frame",
-                        ));
+                        return Err(unsupported(&format!(
+                            "its coordinate '{}' does not move the joint frame at this pose",
+                            model.coordinates[coords[0]].name
+                        )));
                     }
                 }
                 3 if twists.iter().all(pure_rotation) => (JointMapping::Spherical, DVec3::X, None),
@@ -462,14 +610,18 @@ impl RapierModel {
             };
             let locked = match mapping {
                 JointMapping::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
-                JointMapping::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
+                JointMapping::Revolute | JointMapping::FrozenScrewAxisRevolute => {
+                    JointAxesMask::LOCKED_REVOLUTE_AXES
+                }
                 JointMapping::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
                 JointMapping::Spherical => JointAxesMask::LOCKED_SPHERICAL_AXES,
                 JointMapping::Free | JointMapping::RevoluteChain => JointAxesMask::empty(),
             };
+            // A frozen screw axis passes through M's origin + offset (M frame), not M's origin.
+            let on_axis = DAffine3::from_translation(screw.map_or(DVec3::ZERO, |s| s.offset));
             let align = Pose::from_rotation(DQuat::from_rotation_arc(DVec3::X, axis));
-            let frame1 = to_pose(&frame_on_parent) * align;
-            let frame2 = to_pose(&tj.child_offset) * align;
+            let frame1 = to_pose(&(frame_on_parent * on_axis)) * align;
+            let frame2 = to_pose(&(tj.child_offset * on_axis)) * align;
             let mut builder = GenericJointBuilder::new(locked)
                 .local_frame1(frame1)
                 .local_frame2(frame2);
@@ -477,7 +629,7 @@ impl RapierModel {
                 && let Some((k, s)) = dof
             {
                 let [lo, hi] = model.coordinates[k].range;
-                let axis = if mapping == JointMapping::Revolute {
+                let axis = if mapping != JointMapping::Prismatic {
                     JointAxis::AngX
                 } else {
                     JointAxis::LinX
@@ -497,6 +649,7 @@ impl RapierModel {
                 handle,
                 inner: None,
                 intermediate: None,
+                screw,
             });
         }
         // Rapier adds a stabilising damping of 0.1 on every angular DoF; the check wants none.
@@ -507,6 +660,26 @@ impl RapierModel {
                 mb.damping_mut().fill(0.0);
             }
         }
+        let pitch_compensations = joints
+            .iter()
+            .filter_map(|mj| {
+                let s = mj.screw?;
+                let tj = tree.joints().find(|(_, tj)| tj.child == mj.child)?.1;
+                let mut subtree = vec![mj.child];
+                for (_, t) in tree.joints() {
+                    if subtree.contains(&t.parent) {
+                        subtree.push(t.child);
+                    }
+                }
+                Some(PitchCompensation {
+                    pitch: s.pitch,
+                    axis_in_child: tj.child_offset.matrix3 * (s.direction * s.rate),
+                    child: mj.child,
+                    parent: mj.parent,
+                    subtree,
+                })
+            })
+            .collect();
         Ok(RapierModel {
             world,
             bodies,
@@ -514,6 +687,7 @@ impl RapierModel {
             q0: q,
             free_coordinates,
             intermediates,
+            pitch_compensations,
             tree,
             local_coms: std::iter::once(DVec3::ZERO)
                 .chain(model.bodies.iter().map(|b| b.com))
@@ -557,6 +731,9 @@ impl RapierModel {
     }
 
     /// Replaces the loads: gravity, and user forces/torques on every body (held until replaced).
+    /// For every [`JointMapping::FrozenScrewAxisRevolute`] it adds the couple about the axis that
+    /// puts back the work h·ω·F of the left-out axial travel (crate docs, "General one-coordinate
+    /// twists").
     pub fn set_loads(&mut self, loads: &AppliedLoads) {
         self.world.gravity = loads.gravity;
         for h in &self.bodies[1..] {
@@ -577,6 +754,26 @@ impl RapierModel {
         for &(b, t) in &loads.torques {
             if b > 0 {
                 self.world.bodies[self.bodies[b]].add_torque(t, true);
+            }
+        }
+        // The pitch a frozen screw axis leaves out: its work h·ω·F_subtree on the coordinate,
+        // added as a couple about the axis (work on that coordinate only).
+        for pc in &self.pitch_compensations {
+            let rotation = self.world.bodies[self.bodies[pc.child]].position().rotation;
+            let w = rotation * pc.axis_in_child;
+            let mut net = DVec3::ZERO;
+            for &b in &pc.subtree {
+                net += loads.gravity * self.world.bodies[self.bodies[b]].mass();
+            }
+            for &(b, _, f) in &loads.point_forces {
+                if pc.subtree.contains(&b) {
+                    net += f;
+                }
+            }
+            let couple = pc.pitch * w.dot(net) * w / w.length_squared();
+            self.world.bodies[self.bodies[pc.child]].add_torque(couple, true);
+            if pc.parent > 0 {
+                self.world.bodies[self.bodies[pc.parent]].add_torque(-couple, true);
             }
         }
     }
@@ -658,7 +855,9 @@ impl RapierModel {
         let (k, s) = mj.dof?;
         match mj.mapping {
             JointMapping::Prismatic => Some(vec![read(mj.handle, k, s, 0)?]),
-            JointMapping::Revolute => Some(vec![read(mj.handle, k, s, 3)?]),
+            JointMapping::Revolute | JointMapping::FrozenScrewAxisRevolute => {
+                Some(vec![read(mj.handle, k, s, 3)?])
+            }
             JointMapping::RevoluteChain => {
                 let (ki, si, hi) = mj.inner?;
                 Some(vec![read(mj.handle, k, s, 3)?, read(hi, ki, si, 3)?])
@@ -672,7 +871,7 @@ impl RapierModel {
     /// the engine's kinematic Jacobian), and the largest body-velocity misfit (m/s or rad/s).
     pub fn coordinate_rates(&self, q: &[f64]) -> (Vec<f64>, f64) {
         let poses = self.tree.poses(q);
-        let partials = self.tree.pose_partials(q, &poses);
+        let partials = frozen_partials(&self.tree, q, &poses);
         let vels = self.body_velocities();
         let nb = self.bodies.len() - 1;
         let n = self.free_coordinates.len();
@@ -834,10 +1033,17 @@ impl HeldActuation {
         })
     }
 
-    /// The loads at engine coordinates `q`: muscles along their current paths, reserve wrenches,
-    /// the GRF at its body-fixed point, and gravity.
+    /// The loads at engine coordinates `q` (couplers are applied to `q` first): muscles along
+    /// their current paths, reserve wrenches, the GRF at its body-fixed point, and gravity, plus
+    /// wrenches on a coordinate's joint for what point forces on rapier's bodies cannot carry:
+    /// the moving-point term ([`moving_point_generalised_forces`]) and the loads on coupled
+    /// bodies passed to the independent coordinate (f'·Q_dependent; crate docs, "Coordinate
+    /// couplers").
     pub fn loads(&self, model: &Model, paths: &PathModel, q: &[f64]) -> AppliedLoads {
         let tree = paths.tree();
+        let mut q = q.to_vec();
+        tree.apply_couplers(&mut q);
+        let q = q.as_slice();
         let poses = tree.poses(q);
         let mut history = WrapHistory::new(paths);
         let results = paths.evaluate(q, &mut history);
@@ -856,11 +1062,21 @@ impl HeldActuation {
                 loads.extend(w);
             }
         }
-        for (k, tau) in
-            moving_point_generalised_forces(model, &results, &self.muscle_forces, &poses, q)
-                .into_iter()
-                .enumerate()
-        {
+        let mut extra =
+            moving_point_generalised_forces(model, &results, &self.muscle_forces, &poses, q);
+        // Coupled bodies (e.g. Rajagopal's patella, knee_angle_r_beta = f(knee_angle_r)) are
+        // welded in rapier: what the loads on them do through the dependent coordinate reaches
+        // the independent one as f'·Q_dependent, applied as a wrench on the independent
+        // coordinate's joint (like the moving-point term: a kinematic coupling that point forces
+        // on the welded body cannot carry).
+        let on_dependent = generalised_forces(model, tree, q, &loads);
+        for c in tree.couplers() {
+            let slope = c.function.value_and_slope(q[c.independent]).1;
+            let transmitted = extra[c.dependent] + on_dependent[c.dependent];
+            extra[c.independent] += slope * transmitted;
+            extra[c.dependent] = 0.0;
+        }
+        for (k, tau) in extra.into_iter().enumerate() {
             if tau != 0.0
                 && let Some(w) = coordinate_wrench(model, tree, q, k, tau)
             {
@@ -1006,7 +1222,11 @@ pub fn coordinate_wrench(
 }
 
 /// Generalised forces (N·m or N, model coordinate order) of `loads` at coordinates `q`, by the
-/// engine's virtual work: the engine-side counterpart of what rapier integrates.
+/// engine's virtual work with every coupler-dependent coordinate frozen (as rapier has it; see
+/// [`HeldActuation::loads`] for how the loads on coupled bodies reach their independent
+/// coordinate): the engine-side counterpart of what rapier integrates. Without couplers this is
+/// the engine's own virtual work; the entry of a dependent coordinate is the generalised force
+/// on it (what the coupler transmits).
 pub fn generalised_forces(
     model: &Model,
     tree: &KinematicTree,
@@ -1014,7 +1234,7 @@ pub fn generalised_forces(
     loads: &AppliedLoads,
 ) -> Vec<f64> {
     let poses = tree.poses(q);
-    let partials = tree.pose_partials(q, &poses);
+    let partials = frozen_partials(tree, q, &poses);
     let mut out = gravity_generalised(model, &partials, loads.gravity);
     for &(b, p, f) in &loads.point_forces {
         if b == 0 {
