@@ -762,6 +762,82 @@ mod tests {
         assert_eq!(g.status, WrapStatus::NoWrap);
     }
 
+    /// OpenSim 4.6 (Python API, "version 4.6-2026-06-22-85aaf64"), recorded 2026-12-15: a
+    /// PathActuator between two ground points over one WrapCylinder on ground (identity pose,
+    /// R = 0.038 m, length 0.5 m, quadrant +x, single PathWrap): getLength, the current path's
+    /// tangent points and the wrap length of its second PathWrapPoint. Both segments lie on the
+    /// −x side, so the path wraps the long way round the +x side. The second case is the mirror
+    /// image (y → −y) of the first, so the true lengths are equal. For the first, the signed
+    /// angle from r1 to r2 is negative and OpenSim 4.6 (θ = atan2((u×v)·ẑ, u·v), then 2π − θ
+    /// for a long wrap) takes 2π + |θ|: the short way round plus one full turn (its display
+    /// points sweep −514°; the mirror's −200°). This port keeps the physical long way round,
+    /// 2π − |θ| (as OpenSim releases that took θ = acos(û·v̂) did), and does not reproduce the
+    /// extra turn. Geometry of the Rankin 2016 ostrich R_FMTL over R_FMTIM_FMTL_knee at random
+    /// pose 3, rounded.
+    const LONG_NEG: ([f64; 3], [f64; 3], f64, [f64; 3], [f64; 3], f64) = (
+        [-0.04, -0.13, -0.1],
+        [-0.05, -0.06, -0.05],
+        0.545587509431371,
+        [0.031751199534501, -0.020877292164462, -0.1],
+        [-0.037340253382983, 0.007050211152486, -0.05],
+        0.346753999255927,
+    );
+    const LONG_POS: ([f64; 3], [f64; 3], f64, [f64; 3], [f64; 3], f64) = (
+        [-0.04, 0.13, -0.1],
+        [-0.05, 0.06, -0.05],
+        0.342225203049956,
+        [0.031751199534501, 0.020877292164462, -0.1],
+        [-0.037340253382983, -0.007050211152486, -0.05],
+        0.143391692874512,
+    );
+
+    #[test]
+    fn long_wrap_negative_angle_keeps_the_physical_path() {
+        let cyl = WrapCylinder {
+            radius: 0.038,
+            length: 0.5,
+        };
+        let run = |c: ([f64; 3], [f64; 3], f64, [f64; 3], [f64; 3], f64)| {
+            let (p1, p2) = (DVec3::from(c.0), DVec3::from(c.1));
+            let w = wrap_cylinder_opensim(p1, p2, &cyl, side("+x"), None, false);
+            assert_eq!(w.status, WrapStatus::Wrapped);
+            close3(w.r1, c.3, 1e-14, "r1");
+            close3(w.r2, c.4, 1e-14, "r2");
+            (w.wrap_length, w.path_length(p1, p2))
+        };
+        // Positive angle: OpenSim's answer, to 1e-14.
+        let (wrap_pos, l_pos) = run(LONG_POS);
+        close(wrap_pos, LONG_POS.5, 1e-14, "wrap length");
+        close(l_pos, LONG_POS.2, 1e-14, "L");
+        // Negative angle: the same tangent points as OpenSim, the mirror's (physical) length.
+        let (wrap_neg, l_neg) = run(LONG_NEG);
+        close(wrap_neg, wrap_pos, 1e-14, "mirror wrap length");
+        close(l_neg, l_pos, 1e-14, "mirror L");
+        // OpenSim's wrap there is exactly one extra turn: unrolled arc R(2π + |θ|) against
+        // ours R(2π − |θ|), with the same Δz = 0.05 m.
+        let dz: f64 = 0.05;
+        let arc_osim = (LONG_NEG.5 * LONG_NEG.5 - dz * dz).sqrt();
+        let arc_ours = (wrap_neg * wrap_neg - dz * dz).sqrt();
+        let turn = std::f64::consts::TAU * 0.038;
+        close(
+            arc_osim - (turn - arc_ours),
+            turn,
+            1e-12,
+            "OpenSim's extra turn",
+        );
+        // The exact geodesic agrees with the physical long way round.
+        let g = |a: [f64; 3], b: [f64; 3]| {
+            let (a, b) = (DVec3::from(a), DVec3::from(b));
+            wrap_cylinder_geodesic(a, b, &cyl, side("+x")).path_length(a, b)
+        };
+        close(
+            g(LONG_NEG.0, LONG_NEG.1),
+            g(LONG_POS.0, LONG_POS.1),
+            1e-12,
+            "mirror",
+        );
+    }
+
     #[test]
     fn opensim_end_caps() {
         // A segment crossing the axis far beyond the cylinder's end: both tangent points are

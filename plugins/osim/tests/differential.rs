@@ -35,7 +35,26 @@ const STRAIGHT_TOL: f64 = 1e-6;
 ///   3–8e-5 m while ours match −∂L/∂q of our length to ≤ 1e-5 m and lengths agree to 1e-5 m;
 ///   R_ILFB over its torus, 2e-4 m (the torus path is not smooth enough for a finite-difference
 ///   check); and at uniform-random poses over the full coordinate ranges (often anatomically
-///   impossible) some toe-flexor paths differ by metres (OpenSim's R_FPD3 reaches 14 m).
+///   impossible) the multi-cylinder muscles R_GIM and the toe flexors (R_FDL, R_FHL,
+///   R_FPD3/4, R_FP_PD3) differ by up to metres (OpenSim's R_FPD3 reaches 23 m): OpenSim 4.6's
+///   cylinder tangency refinement (multi-wrap paths only; r += 1.5 × offset, 100 restarts)
+///   diverges there and leaves the tangent points far beyond the cylinder's ends (R_FDL at
+///   random 6 over R_toe_flexors_deep, length 0.1 m: z = −3.1 m and −5.1 m, wrap 2.0 m, path
+///   11.4 m; R_GIM at random 5 over R_Gastroc_ankle, length 0.15 m: z = 0.16 m and 0.31 m for
+///   end points at z ≈ −0.01 m, and OpenSim then prefers that segment to the one our converged
+///   refinement wraps), so OpenSim's length is not that of a path on its cylinder. Ours
+///   converges (see `refine_tangent_heights` in engine/src/paths/wrap_cylinder.rs). R_GL at
+///   random 5 (6.4e-3 m): OpenSim wraps R_Gastroc_ankle over P6–P7, ours over P5–P6, the
+///   geometry of R_GIM there; R_GIM's P4–P5 alone in a minimal OpenSim model (two PathWraps)
+///   diverges to z = −0.33 m and −1.32 m (length 2.70 m), so OpenSim likely rejects that
+///   segment for the same reason (not confirmed for R_GL).
+/// - the ostrich single-cylinder muscles R_AMB2, R_GM, R_FMTL, R_FMTIM and R_FL at some random
+///   poses (0.03–0.23 m): an OpenSim 4.6 defect not reproduced here. OpenSim measures the
+///   spiral angle signed, θ = atan2((u×v)·ẑ, u·v), and a long wrap (the quadrant forces the path
+///   round the far side) uses 2π − θ, so for θ < 0 its wrap is the short way round plus one full
+///   turn, 2π + |θ|, instead of the long way round, 2π − |θ| (test
+///   `long_wrap_negative_angle_keeps_the_physical_path` in wrap_cylinder.rs: a mirror-image pair
+///   whose OpenSim lengths differ by exactly one turn).
 ///
 /// The test fails if one of them gets *worse* than recorded here, or if any other model fails.
 /// (model, max |ΔL| m, max |Δr| m, max |ΔL| vs OpenSim's current path at stale poses m),
