@@ -30,39 +30,36 @@ const STRAIGHT_TOL: f64 = 1e-6;
 /// - arm26 TRIlong (three wraps): only at the poses where OpenSim's getLength is stale (see
 ///   STALE_PATH_THRESHOLD); there our length differs from OpenSim's own current path by up to
 ///   6.5e-5 m (with three wraps its final path is itself assembled from stale tangent points).
-/// - the ostrich: R_FCM's moving points (OpenSim's computeMomentArm drops a MovingPathPoint's own
-///   motion, 6.6e-2 m); in the running frames the multi-cylinder muscles' moment arms differ by
-///   3–8e-5 m while ours match −∂L/∂q of our length to ≤ 1e-5 m and lengths agree to 1e-5 m;
-///   R_ILFB over its torus, 2e-4 m (the torus path is not smooth enough for a finite-difference
-///   check); and at uniform-random poses over the full coordinate ranges (often anatomically
-///   impossible) the multi-cylinder muscles R_GIM and the toe flexors (R_FDL, R_FHL,
-///   R_FPD3/4, R_FP_PD3) differ by up to metres (OpenSim's R_FPD3 reaches 23 m): OpenSim 4.6's
-///   cylinder tangency refinement (multi-wrap paths only; r += 1.5 × offset, 100 restarts)
-///   diverges there and leaves the tangent points far beyond the cylinder's ends (R_FDL at
-///   random 6 over R_toe_flexors_deep, length 0.1 m: z = −3.1 m and −5.1 m, wrap 2.0 m, path
-///   11.4 m; R_GIM at random 5 over R_Gastroc_ankle, length 0.15 m: z = 0.16 m and 0.31 m for
-///   end points at z ≈ −0.01 m, and OpenSim then prefers that segment to the one our converged
-///   refinement wraps), so OpenSim's length is not that of a path on its cylinder. Ours
-///   converges (see `refine_tangent_heights` in engine/src/paths/wrap_cylinder.rs). R_GL at
-///   random 5 (6.4e-3 m): OpenSim wraps R_Gastroc_ankle over P6–P7, ours over P5–P6, the
-///   geometry of R_GIM there; R_GIM's P4–P5 alone in a minimal OpenSim model (two PathWraps)
-///   diverges to z = −0.33 m and −1.32 m (length 2.70 m), so OpenSim likely rejects that
-///   segment for the same reason (not confirmed for R_GL).
-/// - the ostrich single-cylinder muscles R_AMB2, R_GM, R_FMTL, R_FMTIM and R_FL at some random
-///   poses (0.03–0.23 m): an OpenSim 4.6 defect not reproduced here. OpenSim measures the
-///   spiral angle signed, θ = atan2((u×v)·ẑ, u·v), and a long wrap (the quadrant forces the path
-///   round the far side) uses 2π − θ, so for θ < 0 its wrap is the short way round plus one full
-///   turn, 2π + |θ|, instead of the long way round, 2π − |θ| (test
-///   `long_wrap_negative_angle_keeps_the_physical_path` in wrap_cylinder.rs: a mirror-image pair
-///   whose OpenSim lengths differ by exactly one turn).
+/// - the ostrich, after the comparisons excused by a defect of OpenSim's own path (see
+///   `WRAP_DEFECTS`: the multi-wrap tangency refinement diverging beyond the cylinders' ends,
+///   R_FDL, R_FHL, R_FPD3/4, R_FP_PD3, R_GIM; the long wrap's extra turn, R_AMB2, R_GM, R_FMTL,
+///   R_FMTIM, R_FL, R_GL and the toe flexors), what remains:
+///   - R_FCM's moving points: OpenSim's computeMomentArm drops a MovingPathPoint's own motion,
+///     6.6e-2 m in moment arm (sets the moment-arm limit);
+///   - the multi-cylinder muscles' moment arms, 3–8e-5 m in the running frames and ≤ 1e-4 m at
+///     random poses, while ours match −∂L/∂q of our length to ≤ 2e-5 m and lengths agree;
+///     R_ILFBa/p over their torus, 2e-4 m in the running frames and 3.5e-3 m at random poses
+///     (the torus path is not smooth enough for a finite-difference check);
+///   - R_FL at random 2, 6 and 34 (ΔL ≤ 4.3e-2 m): a hidden extra turn. OpenSim wraps
+///     R_toe_flexors_superficial over P12–P13; restricted to P10–P12 (the segment ours wraps) its
+///     wrap there shows the extra turn (random 2: 1.315 m, so it prefers P12–P13 at 1.220 m; ours
+///     1.192 m). The defect is in a rejected candidate segment, invisible in the final path, so
+///     the oracle cannot flag it and these comparisons still count.
+///   - R_FPD4 at random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m, sets the length limit; the ankle
+///     moment arm changes sign): not explained. OpenSim's final path shows no defect (its
+///     R_FPs_deep_ankle wrap is within the cylinder and a short/long helix, and restricting
+///     R_FPD4_toe to P10–P12 leaves its length unchanged), so OpenSim and we choose different
+///     wraps there and it is not known whose choice is right.
 ///
 /// The test fails if one of them gets *worse* than recorded here, or if any other model fails.
 /// (model, max |ΔL| m, max |Δr| m, max |ΔL| vs OpenSim's current path at stale poses m),
-/// recorded on 2026-12-15 with OpenSim 4.6.
+/// recorded on 2026-12-15 with OpenSim 4.6; the ostrich's with about 10% margin over the
+/// maxima measured then (1.12e-1, 6.61e-2, 4.55e-8; before `WRAP_DEFECTS` they were 21.8 m and
+/// 0.222 m).
 const KNOWN_DISAGREEMENTS: [(&str, f64, f64, f64); 3] = [
     ("Rajagopal2016", 1.3e-7, 1.5e-5, 3.0e-7),
     ("arm26", 1.2e-8, 9.0e-7, 6.6e-5),
-    ("Rankin2016_Ostrich", 21.9, 0.23, 5.0e-8),
+    ("Rankin2016_Ostrich", 0.125, 7.3e-2, 5.0e-8),
 ];
 const WRAPPED_TOL: f64 = 1e-5;
 
@@ -173,6 +170,61 @@ impl OverTolerance {
     }
 }
 
+/// Comparisons over tolerance at (pose, muscle) pairs where OpenSim's own current path shows a
+/// cylinder-wrap defect (see `WRAP_DEFECTS`), per muscle.
+#[derive(Default)]
+struct Excused {
+    /// Per reason: the pairs showing it and the comparisons excused there.
+    reasons: BTreeMap<&'static str, (BTreeSet<String>, usize)>,
+    pairs: BTreeSet<String>,
+    comparisons: usize,
+    max_l: f64,
+    max_r: f64,
+    /// The smallest and largest overhang of an overhanging wrap of OpenSim's path there.
+    min_overhang: f64,
+    max_overhang: f64,
+}
+
+/// OpenSim 4.6 cylinder-wrap defects that the oracle detects in OpenSim's own current path
+/// (`wrap_defects`, per pose and muscle: [wrap, overhang, arc], written by
+/// `cylinder_wrap_defects` in generate_oracles.py; older oracles lack it and nothing is
+/// excused). A comparison over tolerance at such a (pose, muscle) pair is not a failure: it is
+/// counted per reason in docs/validation.md and printed. Comparisons within tolerance there are
+/// counted as usual.
+/// - "cylinder overhang": a tangent point of a cylinder wrap of a muscle with more than one
+///   PathWrap lies beyond the cylinder's end (overhang = max |z| / (length / 2) > 1): OpenSim's
+///   multi-wrap tangency refinement diverged (R_FDL at random 6: z = −3.1 m and −5.1 m on a
+///   0.1 m cylinder), so OpenSim's length is not that of a path on its cylinder. Single-wrap
+///   muscles are not excused (OpenSim keeps a wrap with one tangent point past the end, by
+///   design, and so do we: Rajagopal addmagDist_l and glmax1_r, ostrich R_AMB2 show it and agree).
+/// - "extra turn": the stored wrap length of a cylinder wrap is the helix over 2π + θ_s (θ_s the
+///   angle between the tangent points' radial parts) instead of 2π − θ_s: OpenSim's long wrap
+///   with a negative signed spiral angle adds one full turn (test
+///   `long_wrap_negative_angle_keeps_the_physical_path` in wrap_cylinder.rs).
+const WRAP_DEFECTS: [&str; 2] = ["cylinder overhang", "extra turn"];
+
+/// The defects (indices into `WRAP_DEFECTS`) and the largest overhang of OpenSim's current path
+/// of a muscle at a pose, from the oracle's `wrap_defects`.
+fn wrap_defects(pose: &Value, muscle: &str, multi_wrap: bool) -> (BTreeSet<&'static str>, f64) {
+    let mut reasons = BTreeSet::new();
+    let mut overhang = 0.0_f64;
+    for w in pose["wrap_defects"][muscle]
+        .as_array()
+        .map(Vec::as_slice)
+        .unwrap_or_default()
+    {
+        let o = w[1].as_f64().unwrap_or(0.0);
+        if multi_wrap && o > 1.0 {
+            reasons.insert(WRAP_DEFECTS[0]);
+            overhang = overhang.max(o);
+        }
+        if w[2].as_str() == Some("extra_turn") {
+            reasons.insert(WRAP_DEFECTS[1]);
+        }
+    }
+    (reasons, overhang)
+}
+
 struct Row {
     model: String,
     poses: usize,
@@ -189,6 +241,10 @@ struct Row {
     stale: usize,
     /// Max |L − OpenSim's current-path length| over those pairs, m.
     max_stale: f64,
+    /// Comparisons over tolerance excused by a defect of OpenSim's own path, per muscle.
+    excused: BTreeMap<String, Excused>,
+    /// The excused comparisons, described.
+    excused_list: Vec<String>,
     failures: Vec<String>,
 }
 
@@ -247,6 +303,8 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
     let mut failures = Vec::new();
     let mut stale = Vec::new();
     let mut over: BTreeMap<String, OverTolerance> = BTreeMap::new();
+    let mut excused: BTreeMap<String, Excused> = BTreeMap::new();
+    let mut excused_list = Vec::new();
     let poses = json["poses"].as_array().expect("poses");
     for p in poses {
         let qj = floats(&p["q"]);
@@ -260,6 +318,35 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
         let arms = p["moment_arm"].as_array().expect("moment_arm");
         for (j, &mi) in midx.iter().enumerate() {
             let (tol, class) = tolerance(&model, mi);
+            let (reasons, overhang) =
+                wrap_defects(p, &mnames[j], model.muscles[mi].wraps.len() > 1);
+            // Excuses a comparison over tolerance where OpenSim's own path shows a defect.
+            let mut excuse = |what: String, dl: f64, dr: f64| -> bool {
+                if reasons.is_empty() {
+                    return false;
+                }
+                let e = excused.entry(mnames[j].clone()).or_default();
+                if overhang > 1.0 && (e.min_overhang == 0.0 || overhang < e.min_overhang) {
+                    e.min_overhang = overhang;
+                }
+                for &reason in &reasons {
+                    let (pairs, n) = e.reasons.entry(reason).or_default();
+                    pairs.insert(p["label"].as_str().unwrap_or_default().to_string());
+                    *n += 1;
+                }
+                e.pairs
+                    .insert(p["label"].as_str().unwrap_or_default().to_string());
+                e.comparisons += 1;
+                e.max_l = e.max_l.max(dl);
+                e.max_r = e.max_r.max(dr);
+                e.max_overhang = e.max_overhang.max(overhang);
+                let r = reasons.iter().copied().collect::<Vec<_>>().join(" + ");
+                excused_list.push(format!(
+                    "{name} {what} at {}: OpenSim's path shows {r} (overhang {overhang:.3})",
+                    p["label"]
+                ));
+                true
+            };
             // OpenSim's own current path, where it records one (multi-wrap muscles).
             let opensim_path = path_lengths.and_then(|v| v.get(j)).and_then(Value::as_f64);
             if let Some(path_length) = opensim_path
@@ -268,6 +355,18 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
                 // OpenSim's getLength is not the length of its own path here (stale tangent
                 // points, see STALE_PATH_THRESHOLD): compare with the path, skip its moment arms.
                 let d = (res[mi].length - path_length).abs();
+                if d > tol
+                    && excuse(
+                        format!(
+                            "{} length {:.9} vs current path {path_length:.9} (|Δ| = {d:.2e})",
+                            mnames[j], res[mi].length
+                        ),
+                        d,
+                        0.0,
+                    )
+                {
+                    continue;
+                }
                 stale.push(d);
                 if d > tol {
                     over.entry(mnames[j].clone())
@@ -281,11 +380,22 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
                 continue;
             }
             let d = (res[mi].length - lengths[j]).abs();
-            el.push(d);
-            if d > worst_l.0 {
-                worst_l = (d, mnames[j].clone());
+            let excused_l = d > tol
+                && excuse(
+                    format!(
+                        "{} length {:.9} vs {:.9} (|Δ| = {d:.2e})",
+                        mnames[j], res[mi].length, lengths[j]
+                    ),
+                    d,
+                    0.0,
+                );
+            if !excused_l {
+                el.push(d);
+                if d > worst_l.0 {
+                    worst_l = (d, mnames[j].clone());
+                }
             }
-            if d > tol {
+            if d > tol && !excused_l {
                 over.entry(mnames[j].clone())
                     .or_default()
                     .add(&p["label"], d, 0.0, None);
@@ -300,6 +410,18 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
                     continue;
                 }
                 let d = (res[mi].moment_arms[cidx[k]] - rv).abs();
+                if d > tol
+                    && excuse(
+                        format!(
+                            "{} / {} moment arm {:.9} vs {rv:.9} (|Δ| = {d:.2e})",
+                            mnames[j], cnames[k], res[mi].moment_arms[cidx[k]]
+                        ),
+                        0.0,
+                        d,
+                    )
+                {
+                    continue;
+                }
                 er.push(d);
                 if d > worst_r.0 {
                     worst_r = (d, format!("{} / {}", mnames[j], cnames[k]));
@@ -342,6 +464,8 @@ fn compare(name: &str, osim_file: &str, oracle: &Path) -> Row {
         over,
         stale: stale.len(),
         max_stale: stale.iter().copied().fold(0.0, f64::max),
+        excused,
+        excused_list,
         failures,
     }
 }
@@ -387,12 +511,52 @@ fn lengths_and_moment_arms_match_opensim() {
         "`STALE_PATH_THRESHOLD` in the test), our length is compared with OpenSim's current path\n",
     );
     doc.push_str("(`getCurrentPath`) and its moment arms are not compared: column \"stale\".\n\n");
-    doc.push_str("| model | poses | muscles | max abs ΔL | median abs ΔL | worst muscle (L) | max abs Δr | median abs Δr | worst muscle / coordinate (r) | stale: pairs, max abs ΔL vs current path | over tolerance |\n");
-    doc.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    doc.push_str(
+        "Where OpenSim's own current path shows a cylinder-wrap defect of OpenSim 4.6 (recorded by the\n",
+    );
+    doc.push_str(
+        "oracle per pose and muscle; see `WRAP_DEFECTS` in the test), comparisons over tolerance are\n",
+    );
+    doc.push_str(
+        "not failures: they are counted per reason in the column \"OpenSim wrap defect\" (pose–muscle\n",
+    );
+    doc.push_str("pairs, comparisons) and listed below. \"cylinder overhang\": a tangent point of a multi-wrap\n");
+    doc.push_str(
+        "muscle's cylinder wrap lies beyond the cylinder's end (OpenSim's tangency refinement\n",
+    );
+    doc.push_str("diverged); \"extra turn\": the stored wrap length is the helix over 2π + θ instead of 2π − θ.\n");
+    doc.push_str("The max and median columns exclude those comparisons.\n\n");
+    doc.push_str("| model | poses | muscles | max abs ΔL | median abs ΔL | worst muscle (L) | max abs Δr | median abs Δr | worst muscle / coordinate (r) | stale: pairs, max abs ΔL vs current path | OpenSim wrap defect: pairs, comparisons (per reason) | over tolerance |\n");
+    doc.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &rows {
+        let pairs: usize = r.excused.values().map(|e| e.pairs.len()).sum();
+        let comparisons: usize = r.excused.values().map(|e| e.comparisons).sum();
+        let per_reason = WRAP_DEFECTS
+            .iter()
+            .filter_map(|&reason| {
+                let m: Vec<&(BTreeSet<String>, usize)> = r
+                    .excused
+                    .values()
+                    .filter_map(|e| e.reasons.get(reason))
+                    .collect();
+                (!m.is_empty()).then(|| {
+                    format!(
+                        "{reason}: {}, {}",
+                        m.iter().map(|e| e.0.len()).sum::<usize>(),
+                        m.iter().map(|e| e.1).sum::<usize>()
+                    )
+                })
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        let excused = if comparisons == 0 {
+            "0".to_string()
+        } else {
+            format!("{pairs}, {comparisons} ({per_reason})")
+        };
         let _ = writeln!(
             doc,
-            "| {} | {} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} | {} | {}, {:.2e} | {} |",
+            "| {} | {} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} | {} | {}, {:.2e} | {excused} | {} |",
             r.model,
             r.poses,
             r.muscles,
@@ -432,7 +596,50 @@ fn lengths_and_moment_arms_match_opensim() {
             );
         }
     }
+    if rows.iter().any(|r| !r.excused.is_empty()) {
+        doc.push_str("\nComparisons over tolerance at pose–muscle pairs where OpenSim's own path shows a cylinder-wrap\ndefect (not failures; per reason: pose–muscle pairs showing it and comparisons excused there,
+a pair can show both; overhang: max |z| of a\ntangent point over half the cylinder length, smallest and largest over the pairs with one):\n\n");
+        doc.push_str("| model | muscle | reasons | pairs | comparisons | max abs ΔL | max abs Δr | overhang min / max |\n");
+        doc.push_str("|---|---|---|---|---|---|---|---|\n");
+        for r in &rows {
+            for (m, e) in &r.excused {
+                let _ = writeln!(
+                    doc,
+                    "| {} | {m} | {} | {} | {} | {:.2e} | {:.2e} | {:.3} / {:.3} |",
+                    r.model,
+                    e.reasons
+                        .iter()
+                        .map(|(k, (pairs, n))| format!("{k} ({} pairs, {n})", pairs.len()))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    e.pairs.len(),
+                    e.comparisons,
+                    e.max_l,
+                    e.max_r,
+                    e.min_overhang,
+                    e.max_overhang
+                );
+            }
+        }
+        let all: Vec<&String> = rows.iter().flat_map(|r| &r.excused_list).collect();
+        println!("{} comparisons excused by OpenSim wrap defects:", all.len());
+        for e in &all {
+            println!("  {e}");
+        }
+        let _ = writeln!(
+            doc,
+            "\nFirst of the {} excused comparisons (all are printed by the test):\n",
+            all.len()
+        );
+        for e in all.iter().take(40) {
+            let _ = writeln!(doc, "- {e}");
+        }
+    }
     let failures: Vec<&String> = rows.iter().flat_map(|r| &r.failures).collect();
+    println!("{} comparisons over tolerance:", failures.len());
+    for f in &failures {
+        println!("  {f}");
+    }
     let known = |m: &str| KNOWN_DISAGREEMENTS.iter().find(|k| k.0 == m);
     let mut unexpected = Vec::new();
     for r in &rows {

@@ -4,7 +4,8 @@ For each shared model, writes <out>/<model>.json with the coordinate and muscle 
 pose (processed in file order: OpenSim's wrapping keeps a warm start from the previous pose) the
 coordinate values (SI), every muscle's getLength and every (muscle, coordinate)
 computeMomentArm, and for muscles with more than one PathWrap the length of OpenSim's current
-path (`current_path_length`). Poses: `--random` poses drawn uniformly inside the coordinate
+path (`current_path_length`), and `wrap_defects`: for the muscles whose current path shows an
+OpenSim 4.6 cylinder-wrap defect (see `cylinder_wrap_defects`), which wraps and why. Poses: `--random` poses drawn uniformly inside the coordinate
 ranges with a fixed seed (locked coordinates stay at their default; coupled coordinates follow their coupler),
 then, for the ostrich, every `--stride`-th frame of Ostrich_Run*.mot.
 
@@ -82,6 +83,67 @@ def current_path_length(state, muscle):
     return length
 
 
+def cylinder_wraps(muscle):
+    """{wrap object name: (radius, length, WrapObject)} of the muscle's PathWraps over active
+    WrapCylinders (empty when it has none)."""
+    out = {}
+    ws = muscle.getGeometryPath().getWrapSet()
+    for i in range(ws.getSize()):
+        w = ws.get(i).getWrapObject()
+        c = osim.WrapCylinder.safeDownCast(w)
+        if c is not None and w.get_active():
+            out[w.getName()] = (c.get_radius(), c.get_length(), w)
+    return out
+
+
+def helix(radius, angle, dz):
+    return math.hypot(radius * angle, dz)
+
+
+def cylinder_wrap_defects(state, muscle, cylinders, tol=1e-6):
+    """Wraps over cylinders in the muscle's current path (getCurrentPath) that show one of the
+    OpenSim 4.6 defects found with the ostrich, as a list of [wrap object name, overhang, arc]
+    (empty when none does):
+    - overhang: the larger |z| of the wrap's two tangent points (in the cylinder's own frame)
+      over half the cylinder's length; > 1 means a tangent point lies beyond the cylinder's end,
+      so the path is not a path on the cylinder (OpenSim returns noWrap only when *both* are
+      beyond; with several wraps its tangency refinement can diverge to metres past the ends).
+    - arc: which helix the stored wrap length (the second PathWrapPoint's getWrapLength) is,
+      with θ_s the angle between the radial parts of the tangent points and Δz their height
+      difference: "short" sqrt((Rθ_s)² + Δz²), "long" over 2π − θ_s, "extra_turn" over 2π + θ_s
+      (a long wrap with a negative signed angle gets one full turn too many), or "neither".
+    A wrap is listed when overhang > 1 or arc is "extra_turn" or "neither"."""
+    cp = muscle.getGeometryPath().getCurrentPath(state)
+    pts = []
+    for i in range(cp.getSize()):
+        w = osim.PathWrapPoint.safeDownCast(cp.get(i))
+        if w is not None and w.getWrapObject() is not None:
+            pts.append(w)
+    out = []
+    for a, b in zip(pts, pts[1:]):
+        name = b.getWrapObject().getName()
+        if a.getWrapObject().getName() != name or name not in cylinders:
+            continue
+        radius, length, obj = cylinders[name]
+        x = obj.getTransform()
+        ta = x.shiftBaseStationToFrame(a.getLocation(state))
+        tb = x.shiftBaseStationToFrame(b.getLocation(state))
+        ta, tb = (ta[0], ta[1], ta[2]), (tb[0], tb[1], tb[2])
+        overhang = max(abs(ta[2]), abs(tb[2])) / (0.5 * length)
+        theta = abs(math.atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]))
+        dz = tb[2] - ta[2]
+        stored = b.getWrapLength(state)
+        arc = "neither"
+        for label, angle in (("short", theta), ("long", 2 * math.pi - theta),
+                             ("extra_turn", 2 * math.pi + theta)):
+            if abs(stored - helix(radius, angle, dz)) <= tol * max(stored, 1e-3):
+                arc = label
+                break
+        if overhang > 1.0 or arc in ("extra_turn", "neither"):
+            out.append([name, round(overhang, 4), arc])
+    return out
+
+
 def evaluate(model, state, coords, muscles, q, multi_wrap=None):
     """Sets q (OpenSim leaves locked coordinates at their locked value) and returns the
     coordinates actually used, the lengths, the moment arms and, for the muscles flagged in
@@ -144,11 +206,19 @@ def run_model(repo, name, rel, motions, n_random, stride, seed):
                     q[i] = v
             poses.append(("%s t=%g" % (os.path.basename(mot), row[0]), q))
     multi_wrap = [m.getGeometryPath().getWrapSet().getSize() > 1 for m in muscles]
+    cylinders = [cylinder_wraps(m) for m in muscles]
     out_poses = []
     for label, q in poses:
         used, lengths, arms, path_lengths = evaluate(model, state, coords, muscles, q, multi_wrap)
+        # computeMomentArm works on a copy of the state: the current paths are those of q.
+        defects = {}
+        for m, cyl in zip(muscles, cylinders):
+            if cyl:
+                d = cylinder_wrap_defects(state, m, cyl)
+                if d:
+                    defects[m.getName()] = d
         out_poses.append({"label": label, "q": used, "length": lengths, "moment_arm": arms,
-                          "path_length": path_lengths})
+                          "path_length": path_lengths, "wrap_defects": defects})
     return {
         "model": name,
         "file": rel,
