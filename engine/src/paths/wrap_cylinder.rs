@@ -838,6 +838,122 @@ mod tests {
         );
     }
 
+    /// OpenSim 4.6 (Python API, "version 4.6-2026-06-22-85aaf64"): the Rankin 2016 ostrich
+    /// R_FPD4 over R_FPs_deep_ankle (R = 0.03 m, length 0.2 m, quadrant −x, PathWrap range
+    /// P6–P8) at random pose 5, as a minimal model: a PathActuator through the ground points
+    /// P5, P6, P7, P8 (below, the ostrich's points in the cylinder's frame) over that cylinder on
+    /// ground at identity, plus a second PathWrap over a far sphere (radius 0.01 at (10, 10, 10),
+    /// never wraps) so that the path is multi-wrap and OpenSim refines tangency. getLength and
+    /// the current path's tangent points:
+    /// - range P6–P8: OpenSim wraps P7–P8, L = 0.3422654539994354;
+    /// - range P6–P7 only: r1.z = −2.454667533072091, r2.z = −5.447559105353183 on the 0.2 m
+    ///   cylinder, wrap length 3.005416236941433, L = 10.947182825653938: the candidate P6–P7
+    ///   is a long wrap whose signed angle r1 → r2 is negative, OpenSim takes 2π + |θ| (the extra
+    ///   turn, see `long_wrap_negative_angle_keeps_the_physical_path`), its spiral leaves r1 the
+    ///   wrong way, and the tangency refinement runs its 100 restarts away from the cylinder
+    ///   (a literal replay of `_make_spiral_path` from the tangent points below reproduces these
+    ///   heights to 1e-13);
+    /// - single PathWrap, range P6–P7: the preliminary tangent points below, wrap length
+    ///   0.27452048576141275 (2π + |θ|), L = 0.4142393726689113; range P6–P8: P7–P8 again.
+    /// So OpenSim rejects P6–P7 for its own defect, invisible in its final path; this port keeps
+    /// the physical long way round, its refinement converges on the cylinder and P6–P7 is the
+    /// shorter candidate (L = 0.24338 m against 0.34227 m): the ostrich R_FPD4 disagreement at
+    /// random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m), same mechanism at each.
+    #[test]
+    fn rejected_long_wrap_candidate_diverges_in_opensim_only() {
+        const P: [[f64; 3]; 4] = [
+            [
+                0.019582309996691537,
+                0.05717531748127103,
+                -0.006667346256895866,
+            ],
+            [
+                -0.0009740515375340869,
+                0.03654651615534733,
+                -0.005457570934872052,
+            ],
+            [
+                0.055395547723494365,
+                0.023520009722743745,
+                -0.021981124685915635,
+            ],
+            [
+                0.07508921914839371,
+                0.053749086072402044,
+                -0.03217689090796291,
+            ],
+        ];
+        let cyl = WrapCylinder {
+            radius: 0.03,
+            length: 0.2,
+        };
+        let p = P.map(DVec3::from);
+        let straight = |i: usize| (p[i + 1] - p[i]).length();
+        let total = |seg: usize, w: &WrapResult| {
+            (0..3)
+                .map(|i| {
+                    if i == seg {
+                        w.path_length(p[i], p[i + 1])
+                    } else {
+                        straight(i)
+                    }
+                })
+                .sum::<f64>()
+        };
+        // Single wrap: OpenSim's tangent points; its wrap is one extra turn longer than ours.
+        let single = wrap_cylinder_opensim(p[1], p[2], &cyl, side("-x"), None, false);
+        assert_eq!(single.status, WrapStatus::Wrapped);
+        close3(
+            single.r1,
+            [
+                -0.017795731416950865,
+                0.024151851757903537,
+                -0.005457570934872029,
+            ],
+            1e-14,
+            "single r1",
+        );
+        close3(
+            single.r2,
+            [
+                0.023929203164010336,
+                -0.01809401105160263,
+                -0.020777599089793597,
+            ],
+            1e-14,
+            "single r2",
+        );
+        let dz = single.r2.z - single.r1.z;
+        let arc_osim = (0.27452048576141275_f64.powi(2) - dz * dz).sqrt();
+        let arc_ours = (single.wrap_length.powi(2) - dz * dz).sqrt();
+        let turn = std::f64::consts::TAU * cyl.radius;
+        close(arc_osim - (turn - arc_ours), turn, 1e-12, "extra turn");
+        close(
+            total(1, &single) + (0.27452048576141275 - single.wrap_length),
+            0.4142393726689113,
+            1e-13,
+            "single-wrap L over P6–P7",
+        );
+        // Multi wrap: our refinement of P6–P7 converges on the cylinder (OpenSim's diverges).
+        let w67 = wrap_cylinder_opensim(p[1], p[2], &cyl, side("-x"), None, true);
+        assert_eq!(w67.status, WrapStatus::Wrapped);
+        for (r, osim) in [
+            (w67.r1, -2.454667533072091_f64),
+            (w67.r2, -5.447559105353183),
+        ] {
+            assert!(r.z.abs() <= 0.5 * cyl.length && osim.abs() > 10.0 * cyl.length);
+        }
+        let w78 = wrap_cylinder_opensim(p[2], p[3], &cyl, side("-x"), None, true);
+        assert_eq!(w78.status, WrapStatus::Wrapped);
+        // P7–P8 agrees with OpenSim to its 0.1° tangency band.
+        close(total(2, &w78), 0.3422654539994354, 2e-7, "L over P7–P8");
+        // The candidates' length changes: ours prefers P6–P7, OpenSim (10.95 m there) P7–P8.
+        let d67 = total(1, &w67) - straight(1) - straight(0) - straight(2);
+        let d78 = total(2, &w78) - straight(2) - straight(0) - straight(1);
+        assert!(d67 < d78, "{d67} vs {d78}");
+        close(total(1, &w67), 0.2433775514471, 1e-9, "our L over P6–P7");
+    }
+
     #[test]
     fn opensim_end_caps() {
         // A segment crossing the axis far beyond the cylinder's end: both tangent points are

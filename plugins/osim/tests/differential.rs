@@ -45,11 +45,11 @@ const STRAIGHT_TOL: f64 = 1e-6;
 ///     wrap there shows the extra turn (random 2: 1.315 m, so it prefers P12–P13 at 1.220 m; ours
 ///     1.192 m). The defect is in a rejected candidate segment, invisible in the final path, so
 ///     the oracle cannot flag it and these comparisons still count.
-///   - R_FPD4 at random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m, sets the length limit; the ankle
-///     moment arm changes sign): not explained. OpenSim's final path shows no defect (its
-///     R_FPs_deep_ankle wrap is within the cylinder and a short/long helix, and restricting
-///     R_FPD4_toe to P10–P12 leaves its length unchanged), so OpenSim and we choose different
-///     wraps there and it is not known whose choice is right.
+///   - R_FPD4 at random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m): OpenSim rejects the candidate
+///     P6–P7 over R_FPs_deep_ankle because of its extra-turn defect there (2π + |θ|), which also
+///     sends its tangency refinement off the cylinder (z −2.45 / −5.45 m, L 10.95 m); it wraps
+///     P7–P8 (ΔL 0.21 m), ours the physically shorter P6–P7 (ΔL 0.10 m). Test
+///     `rejected_long_wrap_candidate_diverges_in_opensim_only` in wrap_cylinder.rs.
 ///
 /// The test fails if one of them gets *worse* than recorded here, or if any other model fails.
 /// (model, max |ΔL| m, max |Δr| m, max |ΔL| vs OpenSim's current path at stale poses m),
