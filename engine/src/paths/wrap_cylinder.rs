@@ -12,12 +12,10 @@ use super::wrap_sphere::{
     opensim_axis_sign, side_direction, wrap_circle_2d,
 };
 
-/// Convergence of the tangency refinement: |axial offset| of both tangent points, m.
-pub const TANGENCY_TOLERANCE: f64 = 1e-13;
-/// Newton steps of the tangency refinement before falling back to OpenSim's own update.
-const TANGENCY_NEWTON_STEPS: usize = 30;
-/// Iterations of OpenSim's update (r += 1.5·offset) in the fallback.
-const TANGENCY_FALLBACK_ITERATIONS: usize = 10_000;
+/// OpenSim's tangency threshold for the spiral refinement, rad (0.1°; the source comment says 1°).
+pub const TANGENCY_THRESHOLD: f64 = 0.1 * std::f64::consts::PI / 180.0;
+/// OpenSim's maximum number of tangency refinement restarts.
+pub const MAX_TANGENCY_ITERATIONS: usize = 100;
 
 /// Validates a wrap cylinder: `radius` and `length` (m) must be finite and > 0.
 ///
@@ -124,100 +122,62 @@ impl Spiral {
     }
 }
 
-/// OpenSim `_adjust_tangent_point`'s target: the axial offset (m) from r to the point where the
-/// line pt → w passes the axis-parallel line through r (0 when the two lines are parallel).
-/// OpenSim moves r by 1.5× this offset; r is tangent (in OpenSim's sense) when it is 0.
-fn tangency_offset(pt: DVec3, r: DVec3, w: DVec3) -> f64 {
+/// OpenSim `_adjust_tangent_point`: if the angles with the axis of (r − pt) and (w − r) differ
+/// by more than 0.1°, move r by 1.5× its axial offset to where the line pt → w passes the
+/// axis-parallel line through r, and return true. When those lines are parallel OpenSim's
+/// `IntersectLines` leaves its output unset; r is then not moved, but the call still counts as
+/// an adjustment (OpenSim sets its flag regardless).
+fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
+    let dn = DVec3::Z;
+    let pr = (*r - pt).normalize_or_zero();
+    let rw = (w - *r).normalize_or_zero();
+    let alpha = pr.dot(dn).clamp(-1.0, 1.0).acos();
+    let omega = rw.dot(dn).clamp(-1.0, 1.0).acos();
+    if (alpha - omega).abs() <= TANGENCY_THRESHOLD {
+        return false;
+    }
     let p_a = DVec3::new(r.x, r.y, pt.z);
     let w_a = DVec3::new(r.x, r.y, w.z);
-    intersect_lines(pt, w, p_a, w_a).map_or(0.0, |(_, _, int)| int.z - r.z)
-}
-
-/// Tangency offsets of r1 (height z1) and r2 (height z2), measured as `_make_spiral_path` does:
-/// against the spiral points at t = 1/n and 1 − 1/n, n = ⌊spiral length / 2 mm⌋. `None` when
-/// n < 2 (OpenSim then never refines).
-fn tangency_offsets(
-    p1: DVec3,
-    p2: DVec3,
-    r1: DVec3,
-    r2: DVec3,
-    z: [f64; 2],
-    radius: f64,
-    long_wrap: bool,
-) -> Option<[f64; 2]> {
-    let (r1, r2) = (r1.truncate().extend(z[0]), r2.truncate().extend(z[1]));
-    let sp = Spiral::new(r1, r2, radius, long_wrap);
-    let n = (sp.length() / 0.002) as usize;
-    if n < 2 {
-        return None;
+    if let Some((_, _, int)) = intersect_lines(pt, w, p_a, w_a) {
+        *r += 1.5 * (int - *r);
     }
-    let t = 1.0 / n as f64;
-    Some([
-        tangency_offset(p1, r1, sp.point(t)),
-        tangency_offset(p2, r2, sp.point(1.0 - t)),
-    ])
+    true
 }
 
-/// OpenSim's spiral tangency refinement driven to convergence: the heights of r1 and r2 at
-/// which both tangency offsets vanish (the fixed point of OpenSim's update r += 1.5·offset),
-/// by Newton's method with a forward-difference Jacobian (step 1e-8 m), falling back to
-/// OpenSim's update itself if Newton does not converge. Plane positions are kept.
+/// OpenSim 4.6 `_make_spiral_path`'s tangency refinement, ported literally: at most 100
+/// restarts; each builds the spiral r1 → r2, takes n = ⌊length / 2 mm⌋ samples and, for
+/// n ≥ 2, adjusts r1 against the spiral point at t = 1/n and then r2 against the point at
+/// 1 − 1/n. OpenSim 4.6 computes both points with a lambda that reads r1 by reference, so the
+/// second is taken from the r1 the first adjustment has already moved (the pass's angle and
+/// axial rise kept); that detail decides where OpenSim stops inside its 0.1° band. Plane
+/// positions are kept (r moves along the axis only).
 ///
 /// Inputs: end points and preliminary tangent points (wrap frame, m), radius (m), long-wrap
-/// flag. Output: the refined (r1, r2); unchanged when the spiral is shorter than 4 mm.
+/// flag. Output: the refined (r1, r2).
 fn refine_tangent_heights(
     p1: DVec3,
     p2: DVec3,
-    r1: DVec3,
-    r2: DVec3,
+    mut r1: DVec3,
+    mut r2: DVec3,
     radius: f64,
     long_wrap: bool,
 ) -> (DVec3, DVec3) {
-    let offsets = |z: [f64; 2]| tangency_offsets(p1, p2, r1, r2, z, radius, long_wrap);
-    let converged = |g: [f64; 2]| g[0].abs().max(g[1].abs()) <= TANGENCY_TOLERANCE;
-    let done = |z: [f64; 2]| (r1.truncate().extend(z[0]), r2.truncate().extend(z[1]));
-    let mut z = [r1.z, r2.z];
-    let Some(mut g) = offsets(z) else {
-        return (r1, r2);
-    };
-    let h = 1e-8;
-    for _ in 0..TANGENCY_NEWTON_STEPS {
-        if converged(g) {
-            return done(z);
-        }
-        let (Some(ga), Some(gb)) = (offsets([z[0] + h, z[1]]), offsets([z[0], z[1] + h])) else {
-            break;
-        };
-        // J = ∂g/∂z − I is the Jacobian of the residual g(z) (g already is int − z).
-        let j = [
-            [(ga[0] - g[0]) / h, (gb[0] - g[0]) / h],
-            [(ga[1] - g[1]) / h, (gb[1] - g[1]) / h],
-        ];
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        if !(det.abs() > 1e-300 && det.is_finite()) {
+    for _ in 0..MAX_TANGENCY_ITERATIONS {
+        let sp = Spiral::new(r1, r2, radius, long_wrap);
+        let n = (sp.length() / 0.002) as usize;
+        if n < 2 || !sp.length().is_finite() {
             break;
         }
-        let dz = [
-            -(j[1][1] * g[0] - j[0][1] * g[1]) / det,
-            -(-j[1][0] * g[0] + j[0][0] * g[1]) / det,
-        ];
-        let next = [z[0] + dz[0], z[1] + dz[1]];
-        match offsets(next) {
-            Some(gn) if gn.iter().all(|v| v.is_finite()) => (z, g) = (next, gn),
-            _ => break,
+        let t = 1.0 / n as f64;
+        let z1 = r1.z;
+        let adjusted1 = adjust_tangent_point(p1, &mut r1, sp.point(t));
+        let w2 = sp.point(1.0 - t) + DVec3::new(0.0, 0.0, r1.z - z1);
+        let adjusted2 = adjust_tangent_point(p2, &mut r2, w2);
+        if !(adjusted1 || adjusted2) {
+            break;
         }
     }
-    for _ in 0..TANGENCY_FALLBACK_ITERATIONS {
-        if converged(g) {
-            break;
-        }
-        let next = [z[0] + 1.5 * g[0], z[1] + 1.5 * g[1]];
-        match offsets(next) {
-            Some(gn) if gn.iter().all(|v| v.is_finite()) => (z, g) = (next, gn),
-            _ => break,
-        }
-    }
-    done(z)
+    (r1, r2)
 }
 
 /// Helix display points from a spiral, ≥ 8 points, ends included.
@@ -247,14 +207,11 @@ fn spiral_points(sp: &Spiral, length: f64) -> Vec<DVec3> {
 /// `refine_tangency`: OpenSim's spiral tangency refinement, which in OpenSim 4.6 runs only when
 /// the path has more than one PathWrap (`!singleWrap`, checked in `_make_spiral_path`): pass
 /// `false` for a path whose only wrap object is this cylinder (this reproduces the oracles to
-/// 1e-15), `true` otherwise. OpenSim slides r1 and r2 along the axis: at the second 2 mm spiral
-/// sample w it compares the angles with the axis of p→r and r→w and, above 0.1°, moves r by
-/// 1.5× the offset to where the line p→w passes r's axial line, restarting at most 100 times.
-/// A literal port of that loop stops elsewhere in the 0.1° band than OpenSim 4.6 does; this
-/// port drives the same offsets to zero instead ([`refine_tangent_heights`]). Measured against
-/// OpenSim 4.6 (max |Δ moment arm|, m): Rajagopal gastrocnemii 4.0e-5 literal → 1.5e-5
-/// converged, arm26 TRIlong 4.0e-6 → 8.2e-7; exact helix tangency instead (the unrolled
-/// straight line) gave 1.5e-5 and 3.7e-4, so OpenSim's results sit nearest this fixed point.
+/// 1e-15), `true` otherwise. OpenSim slides r1 and r2 along the axis until both segments are
+/// within 0.1° of tangent to the spiral ([`refine_tangent_heights`], a literal port including
+/// OpenSim 4.6's in-place r1 when it samples the point for r2; without that detail the port
+/// stopped elsewhere in the band, and Rajagopal gastrocnemius moment arms differed from
+/// OpenSim's by up to 4.0e-5 m).
 ///
 /// Where OpenSim's source reads uninitialised or NaN values (segment parallel to the axis,
 /// degenerate apex plane) this port takes the branch those values lead to: no slide, and for a
@@ -433,7 +390,7 @@ pub fn wrap_cylinder_opensim(
         return no_wrap();
     }
 
-    // _make_spiral_path; its tangency refinement driven to convergence.
+    // _make_spiral_path with the optional tangency refinement.
     if refine_tangency {
         (r1, r2) = refine_tangent_heights(p1, p2, r1, r2, radius, long_wrap);
     }
@@ -670,7 +627,7 @@ mod tests {
     const OPENSIM_SINGLE_L: f64 = 0.419654763198;
 
     #[test]
-    fn refinement_converges_to_opensims_fixed_point() {
+    fn refinement_reproduces_opensim() {
         let cyl = WrapCylinder {
             radius: 0.055,
             length: 1.0,
@@ -686,34 +643,19 @@ mod tests {
             "single L",
         );
         let refined = wrap_cylinder_opensim(p1, p2, &cyl, side("-y"), None, true);
-        // The fixed point of OpenSim's update: both tangency offsets vanish.
-        let g = tangency_offsets(
-            p1,
-            p2,
-            refined.r1,
-            refined.r2,
-            [refined.r1.z, refined.r2.z],
-            cyl.radius,
-            false,
-        )
-        .expect("a 30 mm spiral is refined");
-        assert!(
-            g[0].abs().max(g[1].abs()) <= TANGENCY_TOLERANCE,
-            "offsets {g:?}"
-        );
-        // Plane positions are kept; OpenSim stops within its 0.1° band of this point.
+        // Plane positions are kept; the heights are OpenSim's (recorded to 7 decimals).
         close(
             refined.r1.truncate().distance(single.r1.truncate()),
             0.0,
             1e-15,
             "r1 xy",
         );
-        close(refined.r1.z, OPENSIM_REFINED_Z[0], 5e-6, "refined r1.z");
-        close(refined.r2.z, OPENSIM_REFINED_Z[1], 5e-5, "refined r2.z");
+        close(refined.r1.z, OPENSIM_REFINED_Z[0], 6e-8, "refined r1.z");
+        close(refined.r2.z, OPENSIM_REFINED_Z[1], 6e-8, "refined r2.z");
         close(
             refined.path_length(p1, p2),
             OPENSIM_REFINED_L,
-            1e-7,
+            1e-11,
             "refined L",
         );
         // And the refinement shortens the path, as tangency should.
@@ -855,8 +797,9 @@ mod tests {
     ///   heights to 1e-13);
     /// - single PathWrap, range P6–P7: the preliminary tangent points below, wrap length
     ///   0.27452048576141275 (2π + |θ|), L = 0.4142393726689113; range P6–P8: P7–P8 again.
+    ///
     /// So OpenSim rejects P6–P7 for its own defect, invisible in its final path; this port keeps
-    /// the physical long way round, its refinement converges on the cylinder and P6–P7 is the
+    /// the physical long way round, its refinement stays on the cylinder and P6–P7 is the
     /// shorter candidate (L = 0.24338 m against 0.34227 m): the ostrich R_FPD4 disagreement at
     /// random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m), same mechanism at each.
     #[test]
@@ -945,13 +888,17 @@ mod tests {
         }
         let w78 = wrap_cylinder_opensim(p[2], p[3], &cyl, side("-x"), None, true);
         assert_eq!(w78.status, WrapStatus::Wrapped);
-        // P7–P8 agrees with OpenSim to its 0.1° tangency band.
-        close(total(2, &w78), 0.3422654539994354, 2e-7, "L over P7–P8");
+        // P7–P8 is OpenSim's.
+        close(total(2, &w78), 0.3422654539994354, 1e-10, "L over P7–P8");
         // The candidates' length changes: ours prefers P6–P7, OpenSim (10.95 m there) P7–P8.
         let d67 = total(1, &w67) - straight(1) - straight(0) - straight(2);
         let d78 = total(2, &w78) - straight(2) - straight(0) - straight(1);
         assert!(d67 < d78, "{d67} vs {d78}");
-        close(total(1, &w67), 0.2433775514471, 1e-9, "our L over P6–P7");
+        // Refining P6–P7 on the cylinder shortens it (as tangency should), as far as the
+        // 0.1° band allows: below the unrefined candidate, above the straight path.
+        let u67 = wrap_cylinder_opensim(p[1], p[2], &cyl, side("-x"), None, false);
+        let l67 = total(1, &w67);
+        assert!(l67 < total(1, &u67) && l67 > straight(0) + straight(1) + straight(2));
     }
 
     #[test]

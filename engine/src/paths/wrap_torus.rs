@@ -756,6 +756,57 @@ mod tests {
     ];
     const TOR_WRAP: f64 = 0.10198696235542248;
 
+    /// Source: OpenSim 4.6 (Python `opensim` 4.6), Rankin 2016 ostrich, muscle R_ILFBp over
+    /// WrapTorus R_ILFBp_ansa (inner 0.01 m, outer 0.08 m; the path also has the inactive
+    /// cylinder R_ILFB_hip, so OpenSim runs the cylinder's tangency refinement) at the frame
+    /// t = 0.125 s of Ostrich_Run_coordinates.mot: the path points P2 (pelvis) and P3
+    /// (tibiotarsus) and the two PathWrapPoints of getCurrentPath, each mapped to the torus
+    /// frame with findStationLocationInAnotherFrame(R_femur) and the torus's
+    /// getTransform().shiftBaseStationToFrame. A refinement without OpenSim 4.6's in-place r1
+    /// put both tangent points ~2e-4 m along the local cylinder's axis from these.
+    #[test]
+    fn opensim_refined_torus_matches_opensim_ostrich_frame() {
+        let p1 = DVec3::new(
+            -0.16387179810797664,
+            0.17659779418063828,
+            -0.2468621434651627,
+        );
+        let p2 = DVec3::new(
+            -0.06220765124330677,
+            -0.017690981688073072,
+            0.12475478233026363,
+        );
+        let r1 = DVec3::new(
+            -0.0667670058285353,
+            0.027577552752396955,
+            -0.005485589473379713,
+        );
+        let r2 = DVec3::new(
+            -0.06604372649930228,
+            0.02592514980056738,
+            -0.0019376300295181094,
+        );
+        let torus = WrapTorus {
+            inner_radius: 0.01,
+            outer_radius: 0.08,
+        };
+        let w = wrap_torus_opensim_refined(p1, p2, &torus, WrapSide::All, None, true);
+        assert!(w.is_wrapped());
+        assert!(w.r1.distance(r1) < 1e-11, "r1 {:?} vs {r1:?}", w.r1);
+        assert!(w.r2.distance(r2) < 1e-11, "r2 {:?} vs {r2:?}", w.r2);
+        assert!(
+            w.wrap_length > 0.0036 && w.wrap_length < 0.0041,
+            "{}",
+            w.wrap_length
+        );
+        let first = w.surface_points.first().unwrap();
+        let last = w.surface_points.last().unwrap();
+        assert!(first.distance(w.r1) < 1e-12 && last.distance(w.r2) < 1e-12);
+        // Without the refinement (a single-wrap path) the tangent points differ.
+        let unrefined = wrap_torus_opensim_refined(p1, p2, &torus, WrapSide::All, None, false);
+        assert!(unrefined.r1.distance(r1) > 1e-6);
+    }
+
     #[test]
     fn lmdif_1d_finds_roots() {
         // Root of x³ + x − 10 = 0 (x = 2) from 0: the trust region (0.2) is active at first.

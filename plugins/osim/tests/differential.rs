@@ -23,43 +23,41 @@ use serde_json::Value;
 const STRAIGHT_TOL: f64 = 1e-6;
 
 /// Models whose comparison is known to exceed the tolerance, each for a stated cause (the
-/// per-muscle table in docs/validation.md shows the evidence):
-/// - Rajagopal gaslat (two cylinders): moment arms up to 1.5e-5 m at random poses, lengths
-///   ≤ 1.2e-7 m. Our moment arm equals −∂L/∂q of our length to 2e-8, OpenSim's differs from it
-///   by 1.5e-5: OpenSim stops its cylinder tangency refinement within 0.1° of tangency.
+/// per-muscle tables in docs/validation.md show the evidence). Rajagopal2016 and both gait2392
+/// variants agree to ~1e-14 m and are not listed.
 /// - arm26 TRIlong (three wraps): only at the poses where OpenSim's getLength is stale (see
 ///   STALE_PATH_THRESHOLD); there our length differs from OpenSim's own current path by up to
-///   6.5e-5 m (with three wraps its final path is itself assembled from stale tangent points).
-/// - the ostrich, after the comparisons excused by a defect of OpenSim's own path (see
-///   `WRAP_DEFECTS`: the multi-wrap tangency refinement diverging beyond the cylinders' ends,
-///   R_FDL, R_FHL, R_FPD3/4, R_FP_PD3, R_GIM; the long wrap's extra turn, R_AMB2, R_GM, R_FMTL,
-///   R_FMTIM, R_FL, R_GL and the toe flexors), what remains:
+///   6.0e-5 m (with three wraps its final path is itself assembled from stale tangent points).
+///   Everywhere else arm26 agrees to 1e-15.
+/// - the Rankin 2016 ostrich, after the comparisons excused by `WRAP_DEFECTS` (OpenSim's own
+///   path shows tangent points beyond a multi-wrap cylinder's ends, or the extra turn below):
 ///   - R_FCM's moving points: OpenSim's computeMomentArm drops a MovingPathPoint's own motion,
 ///     6.6e-2 m in moment arm (sets the moment-arm limit);
-///   - the multi-cylinder muscles' moment arms, 3–8e-5 m in the running frames and ≤ 1e-4 m at
-///     random poses, while ours match −∂L/∂q of our length to ≤ 2e-5 m and lengths agree;
-///     R_ILFBa/p over their torus, 2e-4 m in the running frames and 3.5e-3 m at random poses
-///     (the torus path is not smooth enough for a finite-difference check);
-///   - R_FL at random 2, 6 and 34 (ΔL ≤ 4.3e-2 m): a hidden extra turn. OpenSim wraps
-///     R_toe_flexors_superficial over P12–P13; restricted to P10–P12 (the segment ours wraps) its
-///     wrap there shows the extra turn (random 2: 1.315 m, so it prefers P12–P13 at 1.220 m; ours
-///     1.192 m). The defect is in a rejected candidate segment, invisible in the final path, so
-///     the oracle cannot flag it and these comparisons still count.
-///   - R_FPD4 at random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m): OpenSim rejects the candidate
-///     P6–P7 over R_FPs_deep_ankle because of its extra-turn defect there (2π + |θ|), which also
-///     sends its tangency refinement off the cylinder (z −2.45 / −5.45 m, L 10.95 m); it wraps
-///     P7–P8 (ΔL 0.21 m), ours the physically shorter P6–P7 (ΔL 0.10 m). Test
-///     `rejected_long_wrap_candidate_diverges_in_opensim_only` in wrap_cylinder.rs.
+///   - R_FL at random 2, 6 and 34 and R_FPD4 at random 5, 24, 33, 37 and 42 (ΔL ≤ 0.112 m, sets
+///     the length limit): OpenSim rejects the physically shorter candidate segment because its
+///     extra-turn defect makes that candidate's wrap one turn too long (R_FPD4 over
+///     R_FPs_deep_ankle, P6–P7: OpenSim's refinement then leaves the cylinder, z −2.45 / −5.45
+///     m, L 10.95 m; test `rejected_long_wrap_candidate_diverges_in_opensim_only` in
+///     wrap_cylinder.rs; R_FL over R_toe_flexors_superficial, P10–P12: 1.315 m, so OpenSim takes
+///     P12–P13 at 1.220 m, ours 1.192 m). The defect is in a rejected candidate, invisible in
+///     the final path, so the oracle cannot flag it;
+///   - R_ILFBp at random 3 (Δr 1.4e-5 m, torus): OpenSim's one-dimensional lmdif search for the
+///     torus's nearest ring point stops before converging (residual −0.021), ours stops at a
+///     ring angle 1.7e-4 rad away.
+/// - the ostrich single-cylinder long wraps (R_AMB2, R_GM, R_FMTL, R_FMTIM, R_FL, excused by
+///   `WRAP_DEFECTS`) are an OpenSim 4.6 defect not reproduced here: OpenSim measures the spiral
+///   angle signed, θ = atan2((u×v)·ẑ, u·v), and a long wrap uses 2π − θ, so for θ < 0 its wrap
+///   is the short way round plus one full turn, 2π + |θ|, instead of the long way round,
+///   2π − |θ| (test `long_wrap_negative_angle_keeps_the_physical_path` in wrap_cylinder.rs: a
+///   mirror-image pair whose OpenSim lengths differ by exactly one turn).
 ///
 /// The test fails if one of them gets *worse* than recorded here, or if any other model fails.
 /// (model, max |ΔL| m, max |Δr| m, max |ΔL| vs OpenSim's current path at stale poses m),
-/// recorded on 2026-12-15 with OpenSim 4.6; the ostrich's with about 10% margin over the
-/// maxima measured then (1.12e-1, 6.61e-2, 4.55e-8; before `WRAP_DEFECTS` they were 21.8 m and
-/// 0.222 m).
-const KNOWN_DISAGREEMENTS: [(&str, f64, f64, f64); 3] = [
-    ("Rajagopal2016", 1.3e-7, 1.5e-5, 3.0e-7),
-    ("arm26", 1.2e-8, 9.0e-7, 6.6e-5),
-    ("Rankin2016_Ostrich", 0.125, 7.3e-2, 5.0e-8),
+/// recorded on 2026-12-15 with OpenSim 4.6, about 10% above the maxima measured then (arm26
+/// 2.5e-16, 9.3e-16, 6.02e-5; ostrich 1.12e-1, 6.61e-2, 1.99e-8).
+const KNOWN_DISAGREEMENTS: [(&str, f64, f64, f64); 2] = [
+    ("arm26", 1e-15, 2e-15, 6.6e-5),
+    ("Rankin2016_Ostrich", 0.125, 7.3e-2, 2.2e-8),
 ];
 const WRAPPED_TOL: f64 = 1e-5;
 
