@@ -8,10 +8,12 @@
 
 use std::path::Path;
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 use paleomech_engine::model::Model;
 use paleomech_engine::scene::load_scene_source;
 use paleomech_rapier::{AppliedLoads, BuildOptions, JointMapping, RapierModel};
+
+mod common;
 
 const G: f64 = 9.81;
 
@@ -54,44 +56,10 @@ fn options(dt: f64) -> BuildOptions {
     }
 }
 
-/// Skew part of a 3×3 matrix as a vector: vee(W) with W·v = w×v.
-fn vee(m: DMat3) -> DVec3 {
-    0.5 * DVec3::new(
-        m.y_axis.z - m.z_axis.y,
-        m.z_axis.x - m.x_axis.z,
-        m.x_axis.y - m.y_axis.x,
-    )
-}
-
-/// q̈ = M(q)⁻¹·τ_g(q) at rest from the engine's Jacobians: M = Σ_b J_bᵀ·diag(m_b, I_b)·J_b
-/// (J_b: COM velocity and angular velocity of body b per unit q̇), τ = Σ_b m_b·J_b,vᵀ·g.
+/// The closed form of `common::closed_form_accelerations` for this test's two coordinates.
 fn closed_form_accelerations(model: &Model, q: &[f64], gravity: DVec3) -> [f64; 2] {
     let rm = RapierModel::new(model, q, &options(1e-4)).unwrap();
-    let tree = rm.tree();
-    let poses = tree.poses(q);
-    let partials = tree.pose_partials(q, &poses);
-    let (mut m, mut tau) = ([[0.0; 2]; 2], [0.0; 2]);
-    for (i, body) in model.bodies.iter().enumerate() {
-        let b = i + 1;
-        let r = poses[b].matrix3;
-        let i_world = r * body.inertia * r.transpose();
-        let twist = |k: usize| {
-            let d = &partials[b][k];
-            (vee(d.matrix * r.transpose()), d.apply_point(body.com))
-        };
-        let twists = [twist(0), twist(1)];
-        for (j, (wj, vj)) in twists.iter().enumerate() {
-            tau[j] += body.mass * gravity.dot(*vj);
-            for (k, (wk, vk)) in twists.iter().enumerate() {
-                m[j][k] += body.mass * vj.dot(*vk) + wj.dot(i_world * *wk);
-            }
-        }
-    }
-    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    [
-        (m[1][1] * tau[0] - m[0][1] * tau[1]) / det,
-        (m[0][0] * tau[1] - m[1][0] * tau[0]) / det,
-    ]
+    common::closed_form_accelerations(model, rm.tree(), q, [0, 1], gravity)
 }
 
 /// Relative error (max over the coordinates / the largest closed-form value) of rapier's initial

@@ -7,10 +7,12 @@
 
 use std::path::Path;
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 use paleomech_engine::model::Model;
 use paleomech_engine::scene::load_scene_source;
 use paleomech_rapier::{AppliedLoads, BuildOptions, JointMapping, RapierModel};
+
+mod common;
 
 const G: f64 = 9.81;
 const MASS: f64 = 2.0;
@@ -196,39 +198,16 @@ fn a_large_coupled_swing_conserves_energy_and_follows_the_engine_kinematics() {
     }
 }
 
-/// Skew part of a 3×3 matrix as a vector: vee(W) with W·v = w×v.
-fn vee(m: DMat3) -> DVec3 {
-    0.5 * DVec3::new(
-        m.y_axis.z - m.z_axis.y,
-        m.z_axis.x - m.x_axis.z,
-        m.x_axis.y - m.y_axis.x,
-    )
-}
-
-/// q̈ = M(q)⁻¹·τ_g(q) of the one-body, two-coordinate model at rest: M_jk = m v_j·v_k +
-/// ω_j·I_world·ω_k and τ_k = m g·v_k from the engine's pose derivatives (v_k: COM velocity,
-/// ω_k: angular velocity per unit q̇_k).
+/// The closed form of `common::closed_form_accelerations` for this test's two coordinates.
 fn closed_form_accelerations(model: &Model, q: &[f64], gravity: DVec3) -> [f64; 2] {
     let rm = RapierModel::new(model, q, &options(1e-4)).unwrap();
-    let tree = rm.tree();
-    let poses = tree.poses(q);
-    let partials = tree.pose_partials(q, &poses);
-    let body = &model.bodies[0];
-    let r = poses[1].matrix3;
-    let i_world = r * body.inertia * r.transpose();
-    let ks = &rm.free_coordinates;
-    let twist = |k: usize| {
-        let d = &partials[1][k];
-        (vee(d.matrix * r.transpose()), d.apply_point(body.com))
-    };
-    let (w0, v0) = twist(ks[0]);
-    let (w1, v1) = twist(ks[1]);
-    let m =
-        |wa: DVec3, va: DVec3, wb: DVec3, vb: DVec3| body.mass * va.dot(vb) + wa.dot(i_world * wb);
-    let (m00, m01, m11) = (m(w0, v0, w0, v0), m(w0, v0, w1, v1), m(w1, v1, w1, v1));
-    let (t0, t1) = (body.mass * gravity.dot(v0), body.mass * gravity.dot(v1));
-    let det = m00 * m11 - m01 * m01;
-    [(m11 * t0 - m01 * t1) / det, (m00 * t1 - m01 * t0) / det]
+    common::closed_form_accelerations(
+        model,
+        rm.tree(),
+        q,
+        [rm.free_coordinates[0], rm.free_coordinates[1]],
+        gravity,
+    )
 }
 
 #[test]
