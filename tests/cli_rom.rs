@@ -483,11 +483,12 @@ fn write_ranges_exports_the_suggested_ranges_and_keeps_the_others() {
         .collect();
     let names: Vec<&str> = suggested.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["R_knee_angle", "R_knee_varus", "R_knee_rotation"]);
-    // abduction = −varus: the varus range is the negated, swapped abduction extremes
+    // abduction = −varus: the varus range is the negated, swapped abduction extremes of the
+    // region connected to the neutral pose
     let e = &v["extremes"]["abduction"];
     let varus = suggested[1].1;
-    assert!((varus[0] + num(&e["viable_max_deg"]).to_radians()).abs() < 1e-15);
-    assert!((varus[1] + num(&e["viable_min_deg"]).to_radians()).abs() < 1e-15);
+    assert!((varus[0] + num(&e["connected_max_deg"]).to_radians()).abs() < 1e-15);
+    assert!((varus[1] + num(&e["connected_min_deg"]).to_radians()).abs() < 1e-15);
     let mut changed = 0;
     for (c, o) in reimported.coordinates.iter().zip(&original.coordinates) {
         assert_eq!(c.name, o.name);
@@ -568,4 +569,102 @@ fn hip_neutral_contacts_and_articular_refinements_are_reported() {
         let out = run(&args);
         assert_eq!(out.status.code(), Some(1), "{args:?}");
     }
+}
+
+/// The connected region of the knee map: recomputed here by a flood fill over the CSV's viable
+/// rows (15° grid, flexion and rotation wrap at ±180°, abduction does not), seeded at the viable
+/// neutral pose; its fields in the JSON summary, and the suggested ranges follow it.
+#[test]
+fn knee_connected_region_is_reported_and_drives_the_suggested_ranges() {
+    let (v, rows) = rom("knee", &[]);
+    let c = &v["connected_region"];
+    assert_eq!(v["neutral_viable"], true);
+    assert_eq!(c["seed_is_neutral"], true);
+    assert_eq!(c["seed_deg"], serde_json::json!([0.0, 0.0, 0.0]));
+    assert_eq!(num(&c["seed_distance_deg"]), 0.0);
+    assert_eq!(c["wraps"]["flexion"], true);
+    assert_eq!(c["wraps"]["abduction"], false);
+    assert_eq!(c["wraps"]["rotation"], true);
+    assert!(c["rule"].as_str().unwrap().contains("flood fill"));
+    // flood fill over the CSV (grid order: flexion slowest, rotation fastest)
+    let (nf, nb, nr) = (25usize, 13usize, 25usize);
+    let idx = |i: usize, j: usize, k: usize| (i * nb + j) * nr + k;
+    let viable: Vec<bool> = rows.iter().map(|r| r[3] == 1.0).collect();
+    let seed = idx(12, 6, 12);
+    assert_eq!(rows[seed][..3], [0.0, 0.0, 0.0]);
+    let mut inside = vec![false; rows.len()];
+    let mut stack = vec![seed];
+    inside[seed] = true;
+    let mut count = 0;
+    while let Some(p) = stack.pop() {
+        count += 1;
+        let (i, j, k) = (p / (nb * nr), (p / nr) % nb, p % nr);
+        let mut next = vec![
+            idx((i + 1) % nf, j, k),
+            idx((i + nf - 1) % nf, j, k),
+            idx(i, j, (k + 1) % nr),
+            idx(i, j, (k + nr - 1) % nr),
+        ];
+        if j + 1 < nb {
+            next.push(idx(i, j + 1, k));
+        }
+        if j > 0 {
+            next.push(idx(i, j - 1, k));
+        }
+        for q in next {
+            if viable[q] && !inside[q] {
+                inside[q] = true;
+                stack.push(q);
+            }
+        }
+    }
+    assert_eq!(num(&c["poses"]) as usize, count);
+    assert!(count <= num(&v["viable"]) as usize);
+    assert!(num(&c["volume_deg3"]) <= num(&v["volume_deg3"]) + 1e-9);
+    assert!(num(&c["volume_fraction"]) > 0.0);
+    for (k, axis) in ["flexion", "abduction", "rotation"].iter().enumerate() {
+        let e = &v["extremes"][axis];
+        let (lo, hi) = (num(&e["connected_min_deg"]), num(&e["connected_max_deg"]));
+        assert_eq!(
+            [lo, hi],
+            [
+                num(&c["extremes_deg"][axis][0]),
+                num(&c["extremes_deg"][axis][1])
+            ]
+        );
+        // the region's angles; no axis of the knee region crosses ±180° unless it fills it
+        let col: Vec<f64> = (0..rows.len())
+            .filter(|p| inside[*p])
+            .map(|p| rows[p][k])
+            .collect();
+        let (cmin, cmax) = (
+            col.iter().copied().fold(f64::INFINITY, f64::min),
+            col.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
+        if (lo, hi) != (-180.0, 180.0) {
+            assert_eq!((lo, hi), (cmin, cmax), "{axis}");
+        }
+        assert!(
+            lo >= num(&e["viable_min_deg"]) && hi <= num(&e["viable_max_deg"]),
+            "{axis}"
+        );
+    }
+    // suggested ranges: the connected extremes (flexion = +R_knee_angle); the whole set's
+    // ranges stay under their own name
+    let s = &v["suggested_coordinate_ranges"][0];
+    assert_eq!(s["coordinate"], "R_knee_angle");
+    assert!(
+        (num(&s["range_deg"][0]) - num(&v["extremes"]["flexion"]["connected_min_deg"])).abs()
+            < 1e-9
+    );
+    assert!(
+        v["suggested_from"]
+            .as_str()
+            .unwrap()
+            .starts_with("connected_region")
+    );
+    let w = &v["whole_set_suggested_coordinate_ranges"][0];
+    assert!(
+        (num(&w["range_deg"][1]) - num(&v["extremes"]["flexion"]["viable_max_deg"])).abs() < 1e-9
+    );
 }

@@ -32,7 +32,13 @@
 //! `rom_<joint>.json` (atomically): the summary and the viable poses; a JSON summary on stdout with
 //! the number of poses, the viable count, the timing and, per JCS axis, the viable extremes next to
 //! the model's coordinate range (degrees, mapped through the convention above), and the coordinate
-//! ranges the map suggests. `--rrd FILE` writes a Rerun recording of the viable poses as a point
+//! ranges the map suggests. Beside the whole viable set's extremes (`viable_min_deg`,
+//! `viable_max_deg`, `volume_deg3`, `whole_set_suggested_coordinate_ranges`), `connected_region`
+//! describes the viable region connected to the neutral pose (flood fill over the grid, seeded at
+//! the neutral pose or the viable pose nearest to it; see [`paleomech_engine::rom::map`]): its
+//! seed, pose count, per-axis extremes (also `connected_min_deg`, `connected_max_deg` per axis)
+//! and corrected volume. The suggested coordinate ranges and `--write-ranges` use the connected
+//! region, so scattered viable poses far from neutral do not widen them. `--rrd FILE` writes a Rerun recording of the viable poses as a point
 //! cloud in (flexion, abduction, rotation) degrees; `--write-ranges OUT.osim` writes the model with
 //! those suggested ranges through the OpenSim exporter.
 
@@ -48,8 +54,8 @@ use paleomech_engine::kinematics::functions::CoordinateFunction;
 use paleomech_engine::kinematics::spatial_transform::TransformAxis;
 use paleomech_engine::model::{Body, CoordinateKind, GROUND, Joint, Model};
 use paleomech_engine::rom::{
-    ArticularSelection, ArticularSpec, AxisExtremes, JointBones, MapOptions, RomGrid, RomJoint,
-    map_rom,
+    ArticularSelection, ArticularSpec, AxisExtremes, JointBones, MapOptions, RomExtremes, RomGrid,
+    RomJoint, map_rom,
 };
 use paleomech_engine::rom::{RomMap, TranslationSearch};
 use paleomech_rerun::record::{log, path as entity_path};
@@ -121,8 +127,8 @@ pub struct RomArgs {
     /// flexion, abduction, rotation in degrees, and the non-viable count as a text log.
     #[arg(long, value_name = "FILE.rrd")]
     pub rrd: Option<PathBuf>,
-    /// Write the scene's model with the map's suggested coordinate ranges (the viable extremes,
-    /// mapped to the joint's coordinates) as an OpenSim 4.6 .osim file.
+    /// Write the scene's model with the map's suggested coordinate ranges (the extremes of the
+    /// viable region connected to the neutral pose, mapped to the joint's coordinates) as an OpenSim 4.6 .osim file.
     #[arg(long, value_name = "OUT.osim")]
     pub write_ranges: Option<PathBuf>,
 }
@@ -259,12 +265,22 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
 
     let s = &map.summary;
     let extremes = s.extremes;
+    let connected = s.connected;
     let axis = |k: usize, e: Option<AxisExtremes>| -> Value {
         let m = &jcs.axes_info[k];
         let (coordinate, model_range) = m.model_range(model, joint);
+        let c = connected.map(|c| {
+            [
+                c.extremes.flexion,
+                c.extremes.abduction,
+                c.extremes.rotation,
+            ][k]
+        });
         json!({
             "viable_min_deg": e.map(|e| e.min_deg),
             "viable_max_deg": e.map(|e| e.max_deg),
+            "connected_min_deg": c.map(|e| e.min_deg),
+            "connected_max_deg": c.map(|e| e.max_deg),
             "coordinate": coordinate,
             "model_range_deg": model_range,
             "mapping": m.describe(joint),
@@ -288,7 +304,27 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             })
         })
         .collect();
-    let suggested = suggested_ranges(model, joint, &jcs, &map);
+    let suggested = suggested_ranges(model, joint, &jcs, connected.map(|c| c.extremes));
+    let whole_set_suggested = suggested_ranges(model, joint, &jcs, extremes);
+    let connected_json = connected.map(|c| {
+        let ext = |a: AxisExtremes| [a.min_deg, a.max_deg];
+        json!({
+            "seed_deg": [c.seed.flexion_deg, c.seed.abduction_deg, c.seed.rotation_deg],
+            "seed_index": c.seed_index,
+            "seed_is_neutral": c.seed_is_neutral,
+            "seed_distance_deg": c.seed_distance_deg,
+            "poses": c.poses,
+            "extremes_deg": {
+                "flexion": ext(c.extremes.flexion),
+                "abduction": ext(c.extremes.abduction),
+                "rotation": ext(c.extremes.rotation),
+            },
+            "volume_deg3": c.volume_deg3,
+            "volume_fraction": c.volume_fraction,
+            "wraps": { "flexion": c.wraps[0], "abduction": c.wraps[1], "rotation": c.wraps[2] },
+            "rule": CONNECTED_RULE,
+        })
+    });
     let json_path = out.with_file_name(format!("rom_{}.json", joint.name));
     let mut summary = json!({
         "scene": scene.name,
@@ -329,7 +365,9 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         "prepare_seconds": prepare_seconds,
         "step_deg": s.step_deg,
         "neutral_viable": s.neutral_viable,
+        "volume_deg3": s.volume_deg3,
         "volume_fraction": s.volume_fraction,
+        "connected_region": connected_json,
         "extremes": {
             "flexion": axis(0, extremes.map(|e| e.flexion)),
             "abduction": axis(1, extremes.map(|e| e.abduction)),
@@ -337,6 +375,8 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         },
         "model_coordinates": coordinates,
         "suggested_coordinate_ranges": suggested.iter().map(SuggestedRange::to_json).collect::<Vec<_>>(),
+        "suggested_from": "connected_region: the per-axis extremes of the viable region connected to the neutral pose",
+        "whole_set_suggested_coordinate_ranges": whole_set_suggested.iter().map(SuggestedRange::to_json).collect::<Vec<_>>(),
     });
 
     if let Some(p) = &args.write_ranges {
@@ -517,16 +557,24 @@ impl SuggestedRange {
     }
 }
 
-/// The coordinate ranges that `map`'s viable extremes imply for the coordinates driving the
-/// joint's three rotation axes: JCS angle θ = s·(slope·q + intercept + constant) is inverted for
-/// an axis driven by one linear (e.g. identity) function of one coordinate; other axes get a note.
+/// How the connected region is found, for the JSON summary.
+const CONNECTED_RULE: &str = "flood fill over the (flexion, abduction, rotation) index grid, \
+     6-neighbourhood; flexion and rotation wrap around when their samples cover 360 degrees, \
+     abduction does not; seed: the neutral pose when viable, else the viable pose nearest to it \
+     (Euclidean distance in degrees, wrapped differences on wrapping axes, ties by the smaller \
+     grid index); on a wrapping axis the extremes are the region's arc, as the interval holding \
+     the seed angle (may pass +-180)";
+
+/// The coordinate ranges that the per-axis extremes `e` (degrees; the connected region's or the
+/// whole viable set's) imply for the coordinates driving the joint's three rotation axes: JCS
+/// angle θ = s·(slope·q + intercept + constant) is inverted for an axis driven by one linear
+/// (e.g. identity) function of one coordinate; other axes get a note.
 fn suggested_ranges(
     model: &Model,
     joint: &Joint,
     jcs: &JcsMapping,
-    map: &RomMap,
+    e: Option<RomExtremes>,
 ) -> Vec<SuggestedRange> {
-    let e = map.summary.extremes;
     let mut out: Vec<SuggestedRange> = Vec::new();
     for (k, m) in jcs.axes_info.iter().enumerate() {
         let mut r = SuggestedRange {

@@ -1,6 +1,19 @@
 //! Running a [`RomGrid`] over a [`RomJoint`]: the viable set, per-axis extremes, the ROM volume
 //! with the cos(abduction) correction, suggested coordinate ranges, CSV and JSON summary output.
 //!
+//! **Connected region.** Besides the numbers of the whole viable set, the summary reports the
+//! viable region connected to the neutral pose ([`ConnectedRegion`], [`connected_region`]): a
+//! flood fill over the (flexion, abduction, rotation) index grid with the 6-neighbourhood (one
+//! index step on one axis), where flexion and long-axis rotation wrap around (the last sample
+//! neighbours the first) when their samples cover the full circle (`count · step ≥ 360°`);
+//! abduction never wraps. The fill starts from the neutral pose (0, 0, 0) when it is a viable grid
+//! pose, else from the viable pose nearest to it: smallest Euclidean distance in degrees, the
+//! difference on a wrapping axis taken modulo 360° into [−180°, 180°], ties broken by the smaller
+//! linear grid index. Scattered viable poses far from neutral (a femur swung clear of the pelvis)
+//! do not widen it, so its extremes are the suggested coordinate ranges
+//! ([`RomMap::coordinate_ranges`]); the whole set's stay in [`RomSummary::extremes`] and
+//! [`RomMap::whole_set_coordinate_ranges`].
+//!
 //! The sweep runs in parallel with rayon; every pose is classified independently and the
 //! results are collected by pose index, so the map is identical for any number of threads.
 
@@ -43,7 +56,8 @@ pub struct RomExtremes {
 }
 
 /// Coordinate ranges suggested by a map, radians, [min, max] per JCS axis: the per-axis
-/// extremes of the viable set (the bounding box of the viable cloud).
+/// extremes of the connected viable region ([`RomMap::coordinate_ranges`]) or of the whole viable
+/// set ([`RomMap::whole_set_coordinate_ranges`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CoordinateRanges {
     /// Flexion range (rad).
@@ -52,6 +66,34 @@ pub struct CoordinateRanges {
     pub abduction: [f64; 2],
     /// Long-axis rotation range (rad).
     pub rotation: [f64; 2],
+}
+
+/// The viable region connected to the neutral pose: the flood fill of the module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ConnectedRegion {
+    /// The pose the fill starts from: the neutral pose when viable, else the nearest viable pose.
+    pub seed: GridPose,
+    /// Linear grid index of `seed`.
+    pub seed_index: usize,
+    /// Whether the seed is the neutral pose (0, 0, 0).
+    pub seed_is_neutral: bool,
+    /// Euclidean distance of the seed from the neutral pose (degrees; wrapped differences on
+    /// wrapping axes).
+    pub seed_distance_deg: f64,
+    /// Whether each axis wraps around in the fill: [flexion, abduction (never), rotation].
+    pub wraps: [bool; 3],
+    /// Number of poses in the region.
+    pub poses: usize,
+    /// Per-axis extremes of the region (degrees). On a wrapping axis the region's angles form
+    /// one circular arc; it is reported as the interval [min, max] of that arc that contains the
+    /// seed's angle, so `max_deg` may exceed the grid's largest angle (e.g. [150, 210]) or
+    /// `min_deg` undercut its smallest when the region crosses ±180°; an arc holding every
+    /// sample is reported as the grid's bounds.
+    pub extremes: RomExtremes,
+    /// The region's volume with the cos(abduction) correction (deg³).
+    pub volume_deg3: f64,
+    /// The same volume as a fraction of the corrected volume of the whole grid.
+    pub volume_fraction: f64,
 }
 
 /// JSON summary of a sweep.
@@ -71,12 +113,19 @@ pub struct RomSummary {
     pub poses_per_second: f64,
     /// Grid steps (degrees): [flexion, abduction, rotation].
     pub step_deg: [f64; 3],
-    /// Per-axis extremes of the viable set (degrees); null when none is viable.
+    /// Per-axis extremes of the whole viable set (degrees; plain min/max of the sampled angles,
+    /// scattered viable poses included); null when none is viable. See `connected` for the
+    /// region connected to the neutral pose.
     pub extremes: Option<RomExtremes>,
-    /// ROM volume with the cos(abduction) correction (deg³): Σ_viable cos(b)·Δa·Δb·Δc.
+    /// ROM volume of the whole viable set with the cos(abduction) correction (deg³):
+    /// Σ_viable cos(b)·Δa·Δb·Δc.
     pub volume_deg3: f64,
     /// The same volume as a fraction of the corrected volume of the whole grid.
     pub volume_fraction: f64,
+    /// The viable region connected to the neutral pose (see the module docs); null when no pose
+    /// is viable.
+    #[serde(default)]
+    pub connected: Option<ConnectedRegion>,
     /// Whether the neutral pose (0, 0, 0) is viable, when it is a grid pose.
     pub neutral_viable: Option<bool>,
     /// Half-width of the translation box (mesh unit) when translations were optimised per pose,
@@ -209,9 +258,144 @@ pub fn summarise(grid: &RomGrid, verdicts: &[PoseVerdict], seconds: f64) -> RomS
         volume_deg3: volume,
         volume_fraction: if total > 0.0 { volume / total } else { 0.0 },
         neutral_viable,
+        connected: connected_region(grid, &viable_of(verdicts)),
         translation_half_width: None,
         max_viable_translation: None,
     }
+}
+
+fn viable_of(verdicts: &[PoseVerdict]) -> Vec<bool> {
+    verdicts.iter().map(PoseVerdict::is_viable).collect()
+}
+
+/// Whether an axis of `count` samples `step_deg` apart wraps around: its samples cover the full
+/// circle (`count · step ≥ 360°`, 1e-9° tolerance) and there are at least two.
+fn axis_wraps(a: &super::grid::AxisRange) -> bool {
+    let n = a.count();
+    n >= 2 && n as f64 * a.step_deg >= 360.0 - 1e-9
+}
+
+/// The viable region of `viable` (grid order) connected to the neutral pose, by the flood fill
+/// of the module docs; `None` when no pose is viable. `volume_fraction` is relative to the
+/// corrected volume of the whole grid.
+pub fn connected_region(grid: &RomGrid, viable: &[bool]) -> Option<ConnectedRegion> {
+    let counts = grid.counts();
+    let axes = [grid.flexion, grid.abduction, grid.rotation];
+    let wraps = [axis_wraps(&grid.flexion), false, axis_wraps(&grid.rotation)];
+    // Seed: the viable pose nearest to neutral; ties by index (strict < keeps the first).
+    let diff = |k: usize, x: f64| {
+        if wraps[k] {
+            let d = x.rem_euclid(360.0);
+            if d > 180.0 { d - 360.0 } else { d }
+        } else {
+            x
+        }
+    };
+    let mut seed: Option<(f64, usize)> = None;
+    for (i, _) in viable.iter().enumerate().filter(|(_, v)| **v) {
+        let p = grid.pose(i);
+        let d2 = diff(0, p.flexion_deg).powi(2)
+            + diff(1, p.abduction_deg).powi(2)
+            + diff(2, p.rotation_deg).powi(2);
+        if seed.is_none_or(|(best, _)| d2 < best) {
+            seed = Some((d2, i));
+        }
+    }
+    let (d2, seed_index) = seed?;
+    // Flood fill (depth-first; the region does not depend on the order).
+    let mut inside = vec![false; viable.len()];
+    let mut stack = vec![seed_index];
+    inside[seed_index] = true;
+    let mut occupied = [
+        vec![false; counts[0]],
+        vec![false; counts[1]],
+        vec![false; counts[2]],
+    ];
+    let cell = grid.flexion.step_deg * grid.abduction.step_deg * grid.rotation.step_deg;
+    let (mut poses, mut volume, mut total) = (0usize, 0.0, 0.0);
+    for i in 0..grid.len() {
+        total += grid.pose(i).abduction_deg.to_radians().cos().max(0.0) * cell;
+    }
+    while let Some(i) = stack.pop() {
+        poses += 1;
+        volume += grid.pose(i).abduction_deg.to_radians().cos().max(0.0) * cell;
+        let ijk = grid.split_index(i);
+        for k in 0..3 {
+            occupied[k][ijk[k]] = true;
+            let n = counts[k];
+            let mut step = |to: Option<usize>| {
+                if let Some(t) = to {
+                    let mut next = ijk;
+                    next[k] = t;
+                    let j = grid.index(next[0], next[1], next[2]);
+                    if viable[j] && !inside[j] {
+                        inside[j] = true;
+                        stack.push(j);
+                    }
+                }
+            };
+            let down = match ijk[k] {
+                0 if wraps[k] => Some(n - 1),
+                0 => None,
+                x => Some(x - 1),
+            };
+            let up = match ijk[k] + 1 {
+                x if x < n => Some(x),
+                _ if wraps[k] => Some(0),
+                _ => None,
+            };
+            step(down);
+            step(up);
+        }
+    }
+    let seed_ijk = grid.split_index(seed_index);
+    let arc = |k: usize| -> AxisExtremes {
+        let occ = &occupied[k];
+        let a = &axes[k];
+        let n = occ.len();
+        let first = occ.iter().position(|o| *o).unwrap_or(0);
+        let last = occ.iter().rposition(|o| *o).unwrap_or(0);
+        let plain = AxisExtremes {
+            min_deg: a.value(first),
+            max_deg: a.value(last),
+        };
+        // The occupied indices form one circular arc (the projection of a connected region);
+        // it crosses the seam when both ends are occupied but not every sample is.
+        if !wraps[k] || !occ[0] || !occ[n - 1] || occ.iter().all(|o| *o) {
+            return plain;
+        }
+        let Some(gap) = occ.iter().position(|o| !*o) else {
+            return plain;
+        };
+        let end = gap - 1; // last occupied index of the arc's part after the seam
+        let start = occ.iter().rposition(|o| !*o).map_or(0, |g| g + 1);
+        if seed_ijk[k] >= start {
+            AxisExtremes {
+                min_deg: a.value(start),
+                max_deg: a.value(end) + 360.0,
+            }
+        } else {
+            AxisExtremes {
+                min_deg: a.value(start) - 360.0,
+                max_deg: a.value(end),
+            }
+        }
+    };
+    Some(ConnectedRegion {
+        seed: grid.pose(seed_index),
+        seed_index,
+        seed_is_neutral: d2 == 0.0,
+        seed_distance_deg: d2.sqrt(),
+        wraps,
+        poses,
+        extremes: RomExtremes {
+            flexion: arc(0),
+            abduction: arc(1),
+            rotation: arc(2),
+        },
+        volume_deg3: volume,
+        volume_fraction: if total > 0.0 { volume / total } else { 0.0 },
+    })
 }
 
 fn extend(e: Option<RomExtremes>, p: &GridPose) -> RomExtremes {
@@ -229,6 +413,15 @@ fn extend(e: Option<RomExtremes>, p: &GridPose) -> RomExtremes {
         flexion: one(e.map(|e| e.flexion), p.flexion_deg),
         abduction: one(e.map(|e| e.abduction), p.abduction_deg),
         rotation: one(e.map(|e| e.rotation), p.rotation_deg),
+    }
+}
+
+fn ranges_of(e: RomExtremes) -> CoordinateRanges {
+    let r = |a: AxisExtremes| [a.min_deg.to_radians(), a.max_deg.to_radians()];
+    CoordinateRanges {
+        flexion: r(e.flexion),
+        abduction: r(e.abduction),
+        rotation: r(e.rotation),
     }
 }
 
@@ -262,18 +455,26 @@ impl RomMap {
             .collect()
     }
 
-    /// Suggested coordinate ranges (rad): the per-axis extremes of the viable set. Error when
-    /// no pose is viable.
+    /// Suggested coordinate ranges (rad): the per-axis extremes of the viable region connected
+    /// to the neutral pose ([`RomSummary::connected`]). Error when no pose is viable.
     pub fn coordinate_ranges(&self) -> Result<CoordinateRanges, RomError> {
+        let e = self
+            .summary
+            .connected
+            .map(|c| c.extremes)
+            .ok_or(RomError::NoViablePose {
+                poses: self.summary.poses,
+            })?;
+        Ok(ranges_of(e))
+    }
+
+    /// The coordinate ranges (rad) of the whole viable set's per-axis extremes
+    /// ([`RomSummary::extremes`]), scattered viable poses included. Error when no pose is viable.
+    pub fn whole_set_coordinate_ranges(&self) -> Result<CoordinateRanges, RomError> {
         let e = self.summary.extremes.ok_or(RomError::NoViablePose {
             poses: self.summary.poses,
         })?;
-        let r = |a: AxisExtremes| [a.min_deg.to_radians(), a.max_deg.to_radians()];
-        Ok(CoordinateRanges {
-            flexion: r(e.flexion),
-            abduction: r(e.abduction),
-            rotation: r(e.rotation),
-        })
+        Ok(ranges_of(e))
     }
 
     /// Writes the CSV `flexion_deg,abduction_deg,rotation_deg,viable` (one row per pose, grid

@@ -21,7 +21,8 @@ mod tests;
 pub use grid::{AxisRange, GridPose, RomGrid};
 pub use manual::{CoordinateLimit, RomViolation, check_limits, limits_from_model};
 pub use map::{
-    AxisExtremes, CoordinateRanges, MapOptions, RomExtremes, RomMap, RomSummary, map_rom,
+    AxisExtremes, ConnectedRegion, CoordinateRanges, MapOptions, RomExtremes, RomMap, RomSummary,
+    connected_region, map_rom,
 };
 pub use translation::{TranslationOptimum, TranslationSearch, search_translation};
 pub use viability::{
