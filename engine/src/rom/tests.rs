@@ -235,17 +235,7 @@ fn peg_in_conical_socket_matches_closed_form() {
 #[test]
 fn disarticulation_follows_mean_distance_rule() {
     let g = 0.1;
-    let plate = box_mesh(DVec3::new(-5.0, -g - 0.2, -5.0), DVec3::new(5.0, -g, 5.0));
-    let patch = TriMesh::new(
-        vec![
-            DVec3::new(0.5, 0.0, -0.5),
-            DVec3::new(1.5, 0.0, -0.5),
-            DVec3::new(1.5, 0.0, 0.5),
-            DVec3::new(0.5, 0.0, 0.5),
-        ],
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-    .unwrap();
+    let (plate, patch) = plate_and_patch(g);
     let spec = ArticularSpec {
         selection: ArticularSelection::Indices(vec![0, 1, 2, 3]),
         min_ratio: 0.6,
