@@ -113,7 +113,7 @@ fn strength_variants_are_table_3() {
     let s = scene();
     let spec = s.study.as_ref().unwrap();
     let names: Vec<&str> = spec.variants.iter().map(|v| v.name.as_str()).collect();
-    assert_eq!(names, ["1", "2", "3", "4"]);
+    assert_eq!(names, ["1", "2", "3", "4", "3_this_model"]);
     assert_eq!(spec.variants[0].fmax, FmaxSource::AllBodyWeights(2.0));
     for (v, col) in [(1, "v2_fmax_bw"), (2, "v3_fmax_bw"), (3, "v4_fmax_bw")] {
         let FmaxSource::BodyWeights(t) = &spec.variants[v].fmax else {
@@ -124,13 +124,104 @@ fn strength_variants_are_table_3() {
             assert_eq!(t[&row["mtu"]], want, "{} {col}", row["mtu"]);
         }
     }
+    // Variant 3 on this model takes Table 3's variant-3 masses (g → kg).
+    let FmaxSource::SellersOnModel(masses) = &spec.variants[4].fmax else {
+        panic!("variant 3_this_model is not the Sellers estimator");
+    };
+    for row in table3() {
+        let want: f64 = row["v3_mass_g"].parse::<f64>().unwrap() / 1000.0;
+        assert!((masses[&row["mtu"]] - want).abs() < 1e-12, "{}", row["mtu"]);
+    }
+}
+
+/// The corrected study (issue 16, point 2), pinned: digit III on the body midline (stance hip
+/// abduction solved), the GRF point under the COM, the speed from each posture's own hip height,
+/// the extensor means over Table 3's anatomical groups, the MTP reserve set up as OpenSim's
+/// (τ/64.04)², and variant 3 recomputed from this model's own excursions.
+#[test]
+fn corrected_study_numbers_are_pinned() {
+    let s = scene();
+    let r = run_study(&s.model, s.study.as_ref().unwrap()).unwrap();
+    assert_eq!(r.combinations.len(), 15);
+    // (posture, variant, λ* BW, LP weak link, most activated extensor group)
+    let want = [
+        ("upright", "1", 0.5791, "r_hip", "ankle"),
+        ("upright", "2", 0.2895, "r_hip", "ankle"),
+        ("upright", "3", 1.9325, "r_ankle", "ankle"),
+        ("upright", "4", 0.6465, "r_hip", "ankle"),
+        ("upright", "3_this_model", 1.1602, "r_ankle", "ankle"),
+        ("semi_crouched", "1", 0.3216, "r_hip", "knee"),
+        ("semi_crouched", "2", 0.1608, "r_hip", "knee"),
+        ("semi_crouched", "3", 1.6883, "r_ankle", "ankle"),
+        ("semi_crouched", "4", 0.3535, "r_hip", "knee"),
+        ("semi_crouched", "3_this_model", 0.8578, "r_hip", "knee"),
+        ("crouched", "1", 0.2344, "r_hip", "knee"),
+        ("crouched", "2", 0.1415, "r_hip", "ankle"),
+        ("crouched", "3", 1.1979, "r_hip", "knee"),
+        ("crouched", "4", 0.1681, "r_hip", "knee"),
+        ("crouched", "3_this_model", 0.4119, "r_hip", "knee"),
+    ];
+    for (p, v, lam, weak, by_activation) in want {
+        let c = r
+            .combinations
+            .iter()
+            .find(|c| c.posture == p && c.variant == v)
+            .unwrap();
+        let got = c.max_vertical_grf_bw.unwrap();
+        assert!((got - lam).abs() < 5e-4, "{p}/{v}: λ* {got} vs {lam}");
+        assert_eq!(c.weak_link.as_deref(), Some(weak), "{p}/{v}");
+        assert_eq!(
+            c.weak_link_by_activation.as_deref(),
+            Some(by_activation),
+            "{p}/{v}"
+        );
+        assert!(c.midline_offset_m.unwrap().abs() < 1e-9, "{p}/{v}");
+        for j in ["hip", "knee", "ankle"] {
+            assert_eq!(c.extensor_definition[j], "anatomical groups");
+        }
+    }
+    // Stance hip abduction that puts digit III on the midline, and the posture's hip height.
+    for (p, abduction, flexion, hip_height) in [
+        ("upright", -5.438, 14.751, 0.4726),
+        ("semi_crouched", -6.101, 26.545, 0.4357),
+        ("crouched", -7.428, 36.957, 0.3765),
+    ] {
+        let c = r.combinations.iter().find(|c| c.posture == p).unwrap();
+        assert!((c.midline_value.unwrap() - abduction).abs() < 1e-3, "{p}");
+        assert!((c.balance_value.unwrap() - flexion).abs() < 1e-3, "{p}");
+        assert!((c.hip_height_m - hip_height).abs() < 1e-4, "{p}");
+    }
+    // The MTP reserve is recruited at most 17 % in the paper; here at most 10.5 %.
+    let share = r
+        .combinations
+        .iter()
+        .map(|c| c.mtp_reserve_share.unwrap())
+        .fold(0.0, f64::max);
+    assert!((share - 0.105).abs() < 1e-3, "{share}");
+    // Variant 3 on this model: Fmax = m σ/(ρ ΔL) with this model's excursion ΔL.
+    let est = &r.strength_estimates[0];
+    assert_eq!(est.variant, "3_this_model");
+    let excursion = |m: &str| {
+        r.excursions
+            .as_ref()
+            .unwrap()
+            .iter()
+            .find(|x| x.mtu == m)
+            .unwrap()
+            .excursion_m
+    };
+    for e in &est.estimates {
+        let m = e.muscle_mass_kg.unwrap();
+        let closed = m * 300_000.0 / (1060.0 * excursion(&e.muscle));
+        assert!((e.fmax_n - closed).abs() < 1e-9 * closed, "{}", e.muscle);
+    }
 }
 
 #[test]
 fn study_is_consistent_and_upright_is_strongest() {
     let s = scene();
     let r = run_study(&s.model, s.study.as_ref().unwrap()).unwrap();
-    assert_eq!(r.combinations.len(), 12);
+    assert_eq!(r.combinations.len(), 15);
     let grf = |p: &str, v: &str| {
         r.combinations
             .iter()
@@ -144,22 +235,6 @@ fn study_is_consistent_and_upright_is_strongest() {
         assert!(c.equilibrium_residual_nm.unwrap() < 1e-8);
         assert!(c.grf_com_offset_m.abs() < 1e-9);
         assert!(c.mtp_reserve_share.unwrap() <= 1.0 + 1e-9);
-        // The ankle is the weak link in all twelve by both definitions: the LP's dual share and
-        // the paper's most activated extensor group.
-        assert_eq!(
-            c.weak_link.as_deref(),
-            Some("r_ankle"),
-            "{}/{}",
-            c.posture,
-            c.variant
-        );
-        assert_eq!(
-            c.weak_link_by_activation.as_deref(),
-            Some("ankle"),
-            "{}/{}",
-            c.posture,
-            c.variant
-        );
     }
     // Excursions of every MTU, with Table 3's variant-3 ℓo beside them.
     let e = r.excursions.as_ref().expect("excursions");
@@ -177,7 +252,7 @@ fn study_is_consistent_and_upright_is_strongest() {
         assert_eq!(x.reference_m, Some(table[&x.mtu]), "{}", x.mtu);
     }
     // The paper: upright > semi-crouched > crouched in every variant.
-    for v in ["1", "2", "3", "4"] {
+    for v in ["1", "2", "3", "4", "3_this_model"] {
         assert!(grf("upright", v) > grf("semi_crouched", v), "variant {v}");
         assert!(grf("semi_crouched", v) > grf("crouched", v), "variant {v}");
     }

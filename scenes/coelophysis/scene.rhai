@@ -49,10 +49,13 @@ let LT = (1.0 + SP_TIBIO) * TIBIA_REL * F;       // knee -> ankle               
 let LM = (1.0 + SP_MT) * MT_REL * F;             // ankle -> MTP                0.12046 m
 let D3 = DIGIT3_REL * F;                         // digit III, MTP -> tip       0.09386 m
 let HIP_Z = 0.29 * F;                            // half the distance between the hip centres (assumption)
-// Hip abduction of both legs in every posture (Fig. 8 estimate, README); the paper places the
-// foot "close to the body midline", which is nearer 0°.
+// Hip abduction of the swing leg and of the neutral pose (Fig. 8 estimate, README). The stance
+// leg's abduction is solved per posture so that digit III is on the body midline (below).
 let HIP_ABDUCTION = param("hip_abduction", #{ nominal: 15.0, lo: 0.0, hi: 20.0, unit: "deg",
-    source: "assumption (README): estimated from Fig. 8; 0 deg puts the foot nearer the midline" });
+    source: "assumption (README): swing-leg and neutral hip abduction, estimated from Fig. 8" });
+// Where the stance foot is put: the GRF point's lateral distance from the body midline.
+let FOOT_LATERAL = param("foot_lateral_offset", #{ nominal: 0.0, lo: 0.0, hi: 0.045, unit: "m",
+    source: "Bishop et al. 2021 'digit III close to the body midline' (0 m); hi = under the hip joint (0.29 F, assumption)" });
 // Scale of the two ankle wrap cylinders' radii (0.10 F and 0.07 F): the ankle extensors' moment
 // arms, which the paper does not give.
 let ANKLE_WRAP = param("ankle_wrap_scale", #{ nominal: 1.0, lo: 0.7, hi: 1.3, unit: "1",
@@ -395,7 +398,9 @@ const FMAX_BW_V4 = #{ IT1: 0.437, IT2a: 1.321, IT2p: 1.266, IT3: 1.245, AMB: 0.4
 ground_contact(#{ body: "r_pes", at: [GRF_ALONG_D3 * D3, -PES_DROP, 0.0] });
 
 // Stance-leg knee/ankle/MTP angles per posture (Fig. 8, estimated; README), the swing leg in the
-// same pose each time; r_hip_flexion is then solved so the GRF point is under the whole-body COM.
+// same pose each time; r_hip_flexion is then solved so the GRF point is under the whole-body COM
+// ("directly underneath the whole-body COM in the sagittal plane") and r_hip_abduction so that
+// it is on the body midline ("with digit III close to the body midline"; Bishop et al. 2021).
 let swing = #{ l_hip_flexion: 35.0, l_knee_flexion: -90.0, l_ankle_flexion: 100.0, l_mtp_flexion: -60.0 };
 for p in [["upright", -30.0, 40.0, -25.0], ["semi_crouched", -55.0, 60.0, -31.0],
           ["crouched", -80.0, 85.0, -42.0]] {
@@ -403,11 +408,13 @@ for p in [["upright", -30.0, 40.0, -25.0], ["semi_crouched", -55.0, 60.0, -31.0]
     deg.r_knee_flexion = p[1];
     deg.r_ankle_flexion = p[2];
     deg.r_mtp_flexion = p[3];
-    pose(p[0], #{ deg: deg, balance: "r_hip_flexion" });
+    pose(p[0], #{ deg: deg, balance: "r_hip_flexion", midline: "r_hip_abduction",
+        midline_offset: FOOT_LATERAL });
 }
 
 // Residuals on the pelvis, unbounded reserves on the swing leg ("infinitely strong"), and the
-// MTP reserve bounded by BW x neutral hip height = 64.04 N m.
+// MTP reserve bounded by BW x neutral hip height = 64.04 N m ("a constant maximum output"), set
+// up as OpenSim does: optimal force 64.04 N m, control in [-1, 1], cost (tau/64.04)^2.
 for c in ["pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz",
           "l_hip_flexion", "l_hip_abduction", "l_hip_rotation", "l_knee_flexion", "l_ankle_flexion",
           "l_mtp_flexion"] {
@@ -419,6 +426,12 @@ strength("1", #{ fmax_bw: 2.0 });                        // constant 2 BW
 strength("2", #{ fmax_bw_by_muscle: FMAX_BW_V2 });       // by functional group
 strength("3", #{ fmax_bw_by_muscle: FMAX_BW_V3 });       // Sellers-style
 strength("4", #{ fmax_bw_by_muscle: FMAX_BW_V4 });       // data-driven
+// Variant 3 computed on this model: Table 3's variant-3 muscle masses (11.25 % of body mass in
+// Sellers et al. 2017's proportions, model-independent) with ℓo = this model's own MTU
+// excursions (mtu_excursions below) instead of the paper's; Fmax = m σ/(ρ ℓo) in the engine.
+// Transcribed from data/table3_fmax.csv (v3_mass_g / 1000; tests/coelophysis_study.rs checks).
+const TABLE3_V3_MASS_KG = #{ IT1: 0.050329, IT2a: 0.025164, IT2p: 0.025164, IT3: 0.064907, AMB: 0.050329, FMTE: 0.059006, FMTI: 0.059006, PIFI1: 0.041651, PIFI2: 0.041651, PIFE1: 0.041651, PIFE2: 0.041651, PIFE3: 0.041651, IFE: 0.041651, ITCa: 0.020826, ITCp: 0.020826, ILFB: 0.066642, FTE: 0.066642, FTI1: 0.066642, FTI3: 0.066642, ADD1: 0.070807, ADD2: 0.070807, CFL: 0.070807, CFB: 0.070807, ISTR: 0.070807, GL: 0.046858, GM: 0.031239, FDL: 0.01909, FHL: 0.01909, FL: 0.031239, FB: 0.020826, EDL: 0.019958, TA: 0.020826, EHL: 0.019958 };
+strength("3_this_model", #{ sellers_mass_kg_by_muscle: TABLE3_V3_MASS_KG });
 
 // MTU excursions across the ROM (strength variant 3's rule: hip abduction 15 deg, long-axis
 // rotation 0 deg, every flexion coordinate of the stance leg over its range), reported beside
@@ -435,5 +448,8 @@ max_load_study(#{
     hip_height: HIP_HEIGHT,
     gravity: G,
     extensors: #{ hip: "r_hip_flexion", knee: "r_knee_flexion", ankle: "r_ankle_flexion" },
+    // The means the paper plotted (Fig. 10B) are over anatomical groups: Table 3's functional
+    // groups 2 (hip extensors), 3 (knee extensors) and 6 (ankle extensors).
+    extensor_groups: #{ hip: ["2"], knee: ["3"], ankle: ["6"] },
     mtp: "r_mtp_flexion",
 });

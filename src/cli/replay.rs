@@ -5,7 +5,8 @@
 
 use paleomech_engine::ecs::{LoadCase, PrescribedCoordinates, Sim};
 use paleomech_engine::model::Model;
-use paleomech_engine::optimize::study::{ReplayCheck, StudyResults, StudySpec, fmax_of};
+use paleomech_engine::optimize::strength::fmax_from_results;
+use paleomech_engine::optimize::study::{ReplayCheck, StudyResults, StudySpec};
 use paleomech_rapier::BuildOptions;
 use paleomech_rapier::plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 
@@ -60,6 +61,7 @@ pub fn replay_study(
     });
     let contact = model.body_index(&spec.contact_body);
     let body_weight = model.total_mass() * spec.gravity;
+    let estimates = results.strength_estimates.clone();
     for c in &mut results.combinations {
         let Some(lambda) = c.max_vertical_grf_bw else {
             continue;
@@ -85,7 +87,10 @@ pub fn replay_study(
                 load_factor: load,
                 gravity: spec.gravity,
                 reserves: spec.reserves.clone(),
-                fmax: Some(fmax_of(model, variant, body_weight).map_err(|e| e.to_string())?),
+                fmax: Some(
+                    fmax_from_results(model, variant, body_weight, &estimates)
+                        .map_err(|e| e.to_string())?,
+                ),
             });
             sim.tick();
             let r = sim

@@ -30,14 +30,17 @@ use crate::optimize::problem::StaticProblem;
 use crate::optimize::speed::BirdsModel;
 use crate::optimize::study::{
     Combination, PostureSolution, PreparedPosture, StudyContext, StudyError, StudyResults,
-    StudySpec, fmax_of, solve_combination, solve_posture, study_results,
+    StudySpec, VariantEstimates, fmax_of, resolve_strength, solve_combination, solve_posture,
+    study_results,
 };
 
 /// The study being run (read-only during its ticks).
 #[derive(Resource, Debug, Clone)]
 pub struct StudyRun {
-    /// The study.
+    /// The study, its strength variants resolved ([`resolve_strength`]).
     pub spec: StudySpec,
+    /// The Fmax estimates behind the variants computed on the model.
+    pub strength_estimates: Vec<VariantEstimates>,
     /// What its combinations share (contact body, equilibrium rows, body weight).
     pub context: StudyContext,
     /// The BIRDS speed model.
@@ -293,6 +296,7 @@ pub fn run_study_in(
     activations_at: Option<f64>,
 ) -> Result<StudyResults, StudyError> {
     let model = begin(sim, spec, activations_at)?;
+    let estimates = sim.world.resource::<StudyRun>().strength_estimates.clone();
     let mut combinations = Vec::with_capacity(spec.postures.len() * spec.variants.len());
     let outcome = (|| {
         for p in 0..spec.postures.len() {
@@ -304,7 +308,7 @@ pub fn run_study_in(
     })();
     end(sim);
     outcome?;
-    study_results(&model, spec, combinations)
+    study_results(&model, spec, combinations, estimates)
 }
 
 /// A fresh simulation of `model` for a study.
@@ -325,6 +329,7 @@ fn begin(
         .ok_or_else(|| StudyError::Spec("the simulation holds no model".into()))?;
     let tree = &sim.world.resource::<Kinematics>().tree;
     let context = StudyContext::new(&model, spec, tree)?;
+    let (spec, strength_estimates) = resolve_strength(&model, spec)?;
     let birds = BirdsModel::bundled().map_err(|e| StudyError::Spec(e.to_string()))?;
     let settings = *sim.world.resource::<MomentArmSettings>();
     sim.world.insert_resource(SavedSettings(settings));
@@ -334,7 +339,8 @@ fn begin(
         ..settings
     });
     sim.world.insert_resource(StudyRun {
-        spec: spec.clone(),
+        spec,
+        strength_estimates,
         context,
         birds,
         activations_at,

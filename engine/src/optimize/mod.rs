@@ -12,6 +12,7 @@ pub mod problem;
 pub mod sensitivity;
 pub mod speed;
 pub mod static_opt;
+pub mod strength;
 pub mod study;
 
 pub use problem::{ActivationBounds, OptimizeError, Reserve, Shortfall, StaticProblem};

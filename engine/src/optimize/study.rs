@@ -18,6 +18,9 @@ use thiserror::Error;
 use super::max_load::{max_load, max_load_bisection};
 use super::problem::{ActivationBounds, OptimizeError, Reserve, StaticProblem};
 use super::speed::{BirdsModel, LimbSize};
+pub use super::strength::{
+    FmaxSource, StrengthVariant, VariantEstimates, fmax_of, resolve_strength,
+};
 use crate::loads::balance::{BalanceError, balance_posture};
 use crate::model::Model;
 use crate::paths::excursion::{ExcursionSpec, MuscleExcursion, mtu_excursions};
@@ -37,28 +40,12 @@ pub struct Posture {
     pub values: BTreeMap<String, f64>,
     /// Coordinate turned so the GRF point is under the whole-body COM (e.g. hip flexion).
     pub balance: Option<String>,
-}
-
-/// Where each muscle's Fmax comes from in one strength variant.
-#[derive(Debug, Clone, PartialEq)]
-pub enum FmaxSource {
-    /// The model's own Fmax values.
-    Model,
-    /// Every muscle at the same multiple of body weight.
-    AllBodyWeights(f64),
-    /// Per muscle, in body weights (every muscle must be listed).
-    BodyWeights(BTreeMap<String, f64>),
-    /// Per muscle, in newtons (every muscle must be listed).
-    Newtons(BTreeMap<String, f64>),
-}
-
-/// A named strength variant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StrengthVariant {
-    /// Name (e.g. `1` or `model`).
-    pub name: String,
-    /// Fmax of each muscle.
-    pub fmax: FmaxSource,
+    /// Coordinate turned so the GRF point lies on the body midline (the midsagittal plane of the
+    /// model's root body, e.g. hip abduction); solved together with `balance`.
+    pub midline: Option<String>,
+    /// Target lateral distance of the GRF point from the midline (m, along the root body's +z);
+    /// 0 = on the midline.
+    pub midline_offset: f64,
 }
 
 /// A reserve (or residual) actuator on one coordinate.
@@ -68,6 +55,17 @@ pub struct ReserveSpec {
     pub coordinate: String,
     /// |τ| limit (N·m or N); `None` = unbounded.
     pub bound: Option<f64>,
+    /// Generalised force per unit control (N·m or N): the cost is (τ/optimal_force)², as
+    /// OpenSim's CoordinateActuator. `None` = the bound when there is one (OpenSim's setup of a
+    /// reserve with controls in [−1, 1], Bishop et al. 2021's MTP reserve of 64.04 N·m), else 1.
+    pub optimal_force: Option<f64>,
+}
+
+impl ReserveSpec {
+    /// The reserve's optimal force (N·m or N): `optimal_force`, else the bound, else 1.
+    pub fn effective_optimal_force(&self) -> f64 {
+        self.optimal_force.or(self.bound).unwrap_or(1.0)
+    }
 }
 
 /// Everything a maximal-load study needs besides the model.
@@ -89,6 +87,11 @@ pub struct StudySpec {
     pub gravity: f64,
     /// Joint label → flexion coordinate whose extensors are averaged (`hip`, `knee`, `ankle`).
     pub extensor_joints: BTreeMap<String, String>,
+    /// Joint label → the muscles averaged as that joint's extensors (anatomical groups, e.g.
+    /// the paper's Table 3 groups 2, 3 and 6). A joint listed here uses these muscles; one that
+    /// is not uses the muscles whose moment arm has the sign of the required moment at
+    /// `extensor_joints[joint]`.
+    pub extensor_muscles: BTreeMap<String, Vec<String>>,
     /// Coordinate of the MTP reserve whose share is reported (None when there is none).
     pub mtp_coordinate: Option<String>,
     /// MTU excursions to report with the study (None = not computed).
@@ -118,7 +121,8 @@ pub struct ModelSummary {
     pub name: String,
     /// Total mass (kg).
     pub mass_kg: f64,
-    /// Hip height used for speed (m).
+    /// Neutral hip height (m): `max_load_study`'s `hip_height`; the speed of a combination uses
+    /// its posture's hip height (`Combination::hip_height_m`) when the hip joint is known.
     pub hip_height_m: f64,
     /// Number of muscles.
     pub muscle_count: usize,
@@ -170,6 +174,18 @@ pub struct Combination {
     pub grf_com_offset_m: f64,
     /// Balancing coordinate's value (deg when rotational), if solved.
     pub balance_value: Option<f64>,
+    /// Midline coordinate's value (deg when rotational), if solved.
+    pub midline_value: Option<f64>,
+    /// Lateral GRF-point offset from the body midline after the posture solver (m, along the
+    /// root body's +z), if solved.
+    pub midline_offset_m: Option<f64>,
+    /// Hip height the speed uses (m): the hip joint centre above the GRF point in this posture
+    /// ("knowing the hip height for each simulated posture", Bishop et al. 2021), or the
+    /// neutral `hip_height` when the study names no hip coordinate.
+    pub hip_height_m: f64,
+    /// How the extensor means were formed: "anatomical groups" or "sign of the required moment",
+    /// per joint (`hip`, `knee`, `ankle`).
+    pub extensor_definition: BTreeMap<String, String>,
     /// Why the combination could not be solved.
     pub error: Option<String>,
     /// The solved posture: every coordinate's value (rad or m).
@@ -216,6 +232,8 @@ pub struct StudyResults {
     pub combinations: Vec<Combination>,
     /// MTU excursions over the ROM (when the spec asks for them), beside the published values.
     pub excursions: Option<Vec<MuscleExcursion>>,
+    /// Fmax estimates (formula and inputs per muscle) of the variants computed on this model.
+    pub strength_estimates: Vec<VariantEstimates>,
 }
 
 /// A posture solved by [`solve_posture`]: the coordinates and what the posture solver found.
@@ -227,6 +245,13 @@ pub struct PostureSolution {
     pub offset: f64,
     /// The balancing coordinate's value (deg when rotational, m when translational), if any.
     pub balance_value: Option<f64>,
+    /// The midline coordinate's value (deg when rotational, m when translational), if any.
+    pub midline_value: Option<f64>,
+    /// Lateral GRF-point offset from the body midline (m) at `q`, when a midline is solved.
+    pub midline_offset: Option<f64>,
+    /// Height of the hip joint centre above the GRF point (m) at `q`, when the study names the
+    /// hip's flexion coordinate (`extensor_joints["hip"]`).
+    pub hip_height: Option<f64>,
 }
 
 /// A posture prepared for solving: its problem rows without Fmax. Built by the ECS stages from
@@ -297,6 +322,21 @@ impl StudyContext {
         for c in spec.extensor_joints.values() {
             find(c, "extensor_joints")?;
         }
+        for (joint, names) in &spec.extensor_muscles {
+            if let Some(n) = names
+                .iter()
+                .find(|n| !model.muscles.iter().any(|m| &m.name == *n))
+            {
+                return Err(StudyError::Spec(format!(
+                    "extensor muscles of the {joint} name unknown muscle '{n}'"
+                )));
+            }
+            if names.is_empty() {
+                return Err(StudyError::Spec(format!(
+                    "extensor muscles of the {joint}: the list is empty"
+                )));
+            }
+        }
         if let Some(c) = &spec.mtp_coordinate {
             find(c, "mtp_coordinate")?;
         }
@@ -323,13 +363,16 @@ impl StudyContext {
     }
 }
 
-/// The study's summary and excursions around its solved `combinations` (`results.json`).
+/// The study's summary and excursions around its solved `combinations` (`results.json`), with
+/// the Fmax estimates of the variants resolved from the model ([`resolve_strength`]).
 pub fn study_results(
     model: &Model,
     spec: &StudySpec,
     combinations: Vec<Combination>,
+    strength_estimates: Vec<VariantEstimates>,
 ) -> Result<StudyResults, StudyError> {
     Ok(StudyResults {
+        strength_estimates,
         schema_version: RESULTS_SCHEMA_VERSION,
         model: ModelSummary {
             name: model.name.clone(),
@@ -368,29 +411,98 @@ pub fn solve_posture(
         q[k] = *value;
     }
     tree.apply_couplers(&mut q);
+    let in_units = |name: &str, v: f64| {
+        let k = model.coordinate_index(name).unwrap_or(0);
+        match model.coordinates[k].kind {
+            crate::model::CoordinateKind::Rotational => v.to_degrees(),
+            crate::model::CoordinateKind::Translational => v,
+        }
+    };
+    let failed = |e| StudyError::Balance {
+        posture: posture.name.clone(),
+        source: e,
+    };
+    let point = spec.contact_point;
     let mut balance_value = None;
-    if let Some(c) = &posture.balance {
-        let b = balance_posture(model, tree, &q, c, contact, spec.contact_point).map_err(|e| {
-            StudyError::Balance {
-                posture: posture.name.clone(),
-                source: e,
-            }
-        })?;
-        q = b.q;
-        tree.apply_couplers(&mut q);
-        let k = model.coordinate_index(c).unwrap_or(0);
-        balance_value = Some(match model.coordinates[k].kind {
-            crate::model::CoordinateKind::Rotational => b.value.to_degrees(),
-            crate::model::CoordinateKind::Translational => b.value,
-        });
+    let mut midline_value = None;
+    let mut midline_offset = None;
+    let root = midline_body(model);
+    match (&posture.balance, &posture.midline) {
+        (Some(c), Some(m)) => {
+            let (b, l) = crate::loads::balance::balance_on_midline(
+                model,
+                tree,
+                &q,
+                c,
+                m,
+                contact,
+                point,
+                root,
+                posture.midline_offset,
+            )
+            .map_err(failed)?;
+            q = l.q;
+            balance_value = Some(in_units(c, b.value));
+            midline_value = Some(in_units(m, l.value));
+        }
+        (Some(c), None) => {
+            let b = balance_posture(model, tree, &q, c, contact, point).map_err(failed)?;
+            q = b.q;
+            balance_value = Some(in_units(c, b.value));
+        }
+        (None, Some(m)) => {
+            let l = crate::loads::balance::midline_posture(
+                model,
+                tree,
+                &q,
+                m,
+                contact,
+                point,
+                root,
+                posture.midline_offset,
+            )
+            .map_err(failed)?;
+            q = l.q;
+            midline_value = Some(in_units(m, l.value));
+        }
+        (None, None) => {}
     }
-    let offset =
-        crate::loads::balance::grf_com_offset(model, tree, &q, contact, spec.contact_point);
+    tree.apply_couplers(&mut q);
+    if posture.midline.is_some() {
+        midline_offset = Some(crate::loads::balance::grf_midline_offset(
+            tree, &q, contact, point, root,
+        ));
+    }
+    let offset = crate::loads::balance::grf_com_offset(model, tree, &q, contact, point);
+    let hip_height = spec
+        .extensor_joints
+        .get("hip")
+        .and_then(|c| model.joints.iter().find(|j| j.coordinates.contains(c)))
+        .and_then(|j| model.body_index(&j.child).map(|b| (b, j)))
+        .map(|(b, j)| {
+            let poses = tree.poses(&q);
+            let hip = poses[b].transform_point3(j.child_offset.translation);
+            hip.y - poses[contact].transform_point3(point).y
+        });
     Ok(PostureSolution {
         q,
         offset,
         balance_value,
+        midline_value,
+        midline_offset,
+        hip_height,
     })
+}
+
+/// Tree index of the body whose midsagittal plane is the body midline: the child of the first
+/// joint whose parent is ground (the pelvis of a limb model); 0 (ground) when there is none.
+fn midline_body(model: &Model) -> usize {
+    model
+        .joints
+        .iter()
+        .find(|j| j.parent == "ground")
+        .and_then(|j| model.body_index(&j.child))
+        .unwrap_or(0)
 }
 
 /// The static problem of one prepared posture and strength variant.
@@ -426,7 +538,8 @@ pub struct ExternalLoads {
 
 /// A [`StaticProblem`] on the model coordinates `rows` (model indices): `moment_arms[row][muscle]`
 /// (m), the external `loads` per row, `fmax` per muscle (N) and the reserves whose coordinates
-/// are among the rows (τ = x · 1 N·m, cost x², optional |τ| bound).
+/// are among the rows (τ = x · optimal force, cost x², optional |τ| bound;
+/// [`ReserveSpec::effective_optimal_force`]).
 pub fn assemble_problem(
     model: &Model,
     rows: &[usize],
@@ -446,7 +559,7 @@ pub fn assemble_problem(
             row_of(&r.coordinate).map(|row| Reserve {
                 name: format!("reserve_{}", r.coordinate),
                 coordinate: row,
-                optimal_force: 1.0,
+                optimal_force: r.effective_optimal_force(),
                 bound: r.bound,
                 cost_weight: 1.0,
             })
@@ -464,34 +577,6 @@ pub fn assemble_problem(
         tau_fixed: loads.fixed,
         tau_per_load: loads.per_load,
         activation_bounds: ActivationBounds::UNIT,
-    }
-}
-
-/// Fmax of every muscle (N) under `variant`, for a body weight `body_weight` (N).
-pub fn fmax_of(
-    model: &Model,
-    variant: &StrengthVariant,
-    body_weight: f64,
-) -> Result<Vec<f64>, StudyError> {
-    let lookup = |table: &BTreeMap<String, f64>, scale: f64| {
-        model
-            .muscles
-            .iter()
-            .map(|m| {
-                table.get(&m.name).map(|v| v * scale).ok_or_else(|| {
-                    StudyError::Spec(format!(
-                        "strength variant '{}' gives no Fmax for muscle '{}'",
-                        variant.name, m.name
-                    ))
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()
-    };
-    match &variant.fmax {
-        FmaxSource::Model => Ok(model.muscles.iter().map(|m| m.fmax).collect()),
-        FmaxSource::AllBodyWeights(k) => Ok(vec![k * body_weight; model.muscles.len()]),
-        FmaxSource::BodyWeights(t) => lookup(t, body_weight),
-        FmaxSource::Newtons(t) => lookup(t, 1.0),
     }
 }
 
@@ -534,6 +619,10 @@ pub fn solve_combination(
         below_one_bw: false,
         grf_com_offset_m: prepared.posture.offset,
         balance_value: prepared.posture.balance_value,
+        midline_value: prepared.posture.midline_value,
+        midline_offset_m: prepared.posture.midline_offset,
+        hip_height_m: prepared.posture.hip_height.unwrap_or(spec.hip_height),
+        extensor_definition: BTreeMap::new(),
         error: None,
         speed_note: None,
         speed_verified: false,
@@ -577,7 +666,28 @@ pub fn solve_combination(
         c.activations.insert(m.clone(), *x);
     }
     let required = problem.required_generalised_force(result.qp_load_factor);
+    for label in ["hip", "knee", "ankle"] {
+        let how = if spec.extensor_muscles.contains_key(label) {
+            "anatomical groups"
+        } else if spec.extensor_joints.contains_key(label) {
+            "sign of the required moment"
+        } else {
+            continue;
+        };
+        c.extensor_definition
+            .insert(label.to_string(), how.to_string());
+    }
     let extensor_mean = |label: &str| -> Option<f64> {
+        if let Some(names) = spec.extensor_muscles.get(label) {
+            let ext: Vec<f64> = problem
+                .muscles
+                .iter()
+                .zip(a)
+                .filter(|(m, _)| names.contains(m))
+                .map(|(_, x)| *x)
+                .collect();
+            return (!ext.is_empty()).then(|| ext.iter().sum::<f64>() / ext.len() as f64);
+        }
         let coord = spec.extensor_joints.get(label)?;
         let row = row_of(coord)?;
         let need = required[row];
@@ -615,7 +725,7 @@ pub fn solve_combination(
     match birds.speed_from_peak_grf(
         lambda,
         model.bodies.iter().map(|b| b.mass).sum(),
-        LimbSize::HipHeight(spec.hip_height),
+        LimbSize::HipHeight(c.hip_height_m),
     ) {
         Ok(g) => {
             c.speed_m_s = Some(g.speed);

@@ -5,11 +5,16 @@
 //! import_osim("model/Rankin2016_Ostrich.osim");      // needs a SceneIo (the CLI gives one)
 //! lock("R_knee_varus");                               // drop a coordinate from the analysis
 //! ground_contact(#{ body: "R_pes", at: [0.1, -0.02, 0.0] });
-//! reserve("R_mtp_angle", #{ bound: 738.0 });          // |τ| ≤ 738 N·m; reserve("x") = unbounded
+//! reserve("R_mtp_angle", #{ bound: 738.0 });          // |τ| ≤ 738 N·m, cost (τ/738)²; reserve("x") = unbounded, cost τ²
+//! reserve("R_hip_abduction", #{ optimal_force: 1.0 }); // cost (τ/optimal_force)², as OpenSim
 //! pose("midstance", #{ deg: #{ R_knee_angle: -60.0 }, balance: "R_hip_extension" });
+//! pose("run", #{ deg: #{…}, balance: "r_hip_flexion", midline: "r_hip_abduction" }); // GRF on the midline
 //! motion_pose("run", #{ file: "model/motions/Ostrich_Run.mot", time: 0.335 });
 //! strength("model", #{ model: true });                // or fmax_bw: 2.0, fmax_bw_by_muscle: #{…}
+//! strength("3m", #{ sellers_mass_kg_by_muscle: #{…} }); // variant 3 on this model's excursions
 //! max_load_study(#{ hip_height: 0.9, extensors: #{ hip: "R_hip_extension" }, mtp: "R_mtp_angle" });
+//! // extensor means over anatomical groups (muscle `group`) or named muscles instead of the sign rule:
+//! // max_load_study(#{ …, extensor_groups: #{ hip: ["2"], knee: ["3"], ankle: ["6"] } });
 //! ```
 
 use std::cell::RefCell;
@@ -111,7 +116,11 @@ fn posture_values(
 
 fn parse_pose(name: &str, opts: Map, b: &SceneBuilder) -> Result<Posture, String> {
     let call = format!("pose(\"{name}\")");
-    let o = Options::new(&call, opts, &["deg", "m", "balance"])?;
+    let o = Options::new(
+        &call,
+        opts,
+        &["deg", "m", "balance", "midline", "midline_offset"],
+    )?;
     let deg = o
         .map("deg")?
         .map(|m| number_map(&call, "deg", m))
@@ -125,10 +134,30 @@ fn parse_pose(name: &str, opts: Map, b: &SceneBuilder) -> Result<Posture, String
     let values = posture_values(&call, &b.model, deg, metres)?;
     let balance = o.string("balance")?;
     check_coordinate(&call, &b.model, balance.as_deref())?;
+    let midline = o.string("midline")?;
+    check_coordinate(&call, &b.model, midline.as_deref())?;
+    if midline.is_some() && midline == balance {
+        return Err(format!(
+            "{call}: balance and midline must turn different coordinates"
+        ));
+    }
+    let midline_offset = o.number_or("midline_offset", 0.0)?;
+    if !midline_offset.is_finite() {
+        return Err(format!(
+            "{call}: midline_offset must be a finite distance (m), got {midline_offset}"
+        ));
+    }
+    if midline.is_none() && o.has("midline_offset") {
+        return Err(format!(
+            "{call}: midline_offset needs 'midline' (the coordinate that moves the foot)"
+        ));
+    }
     Ok(Posture {
         name: name.to_string(),
         values,
         balance,
+        midline,
+        midline_offset,
     })
 }
 
@@ -172,6 +201,8 @@ fn parse_motion_pose(
         name: name.to_string(),
         values,
         balance,
+        midline: None,
+        midline_offset: 0.0,
     })
 }
 
@@ -180,7 +211,13 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
     let o = Options::new(
         &call,
         opts,
-        &["model", "fmax_bw", "fmax_bw_by_muscle", "fmax_n_by_muscle"],
+        &[
+            "model",
+            "fmax_bw",
+            "fmax_bw_by_muscle",
+            "fmax_n_by_muscle",
+            "sellers_mass_kg_by_muscle",
+        ],
     )?;
     let mut sources = Vec::new();
     if o.bool_or("model", false)? {
@@ -192,6 +229,14 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
             return Err(format!("{call}: fmax_bw must be > 0, got {k}"));
         }
         sources.push(FmaxSource::AllBodyWeights(k));
+    }
+    if let Some(m) = o.map("sellers_mass_kg_by_muscle")? {
+        let key = "sellers_mass_kg_by_muscle";
+        let t = number_map(&call, key, m)?;
+        if let Some((m, v)) = t.iter().find(|(_, v)| !(v.is_finite() && **v > 0.0)) {
+            return Err(format!("{call}: {key}.{m} must be > 0 kg, got {v}"));
+        }
+        sources.push(FmaxSource::SellersOnModel(t));
     }
     for (key, newtons) in [("fmax_bw_by_muscle", false), ("fmax_n_by_muscle", true)] {
         if let Some(m) = o.map(key)? {
@@ -212,7 +257,7 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
             fmax: sources.remove(0),
         }),
         0 => Err(format!(
-            "{call}: give one of model: true, fmax_bw, fmax_bw_by_muscle or fmax_n_by_muscle"
+            "{call}: give one of model: true, fmax_bw, fmax_bw_by_muscle, fmax_n_by_muscle or sellers_mass_kg_by_muscle"
         )),
         _ => Err(format!("{call}: give only one Fmax source")),
     }
@@ -220,7 +265,18 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
 
 fn parse_study(opts: Map, b: &SceneBuilder) -> Result<StudySpec, String> {
     let call = "max_load_study";
-    let o = Options::new(call, opts, &["hip_height", "gravity", "extensors", "mtp"])?;
+    let o = Options::new(
+        call,
+        opts,
+        &[
+            "hip_height",
+            "gravity",
+            "extensors",
+            "extensor_groups",
+            "extensor_muscles",
+            "mtp",
+        ],
+    )?;
     let d = &b.study;
     let (contact_body, contact_point) = d.contact.clone().ok_or_else(|| {
         format!("{call}: declare the ground contact first with ground_contact(#{{ body, at }})")
@@ -257,6 +313,7 @@ fn parse_study(opts: Map, b: &SceneBuilder) -> Result<StudySpec, String> {
             extensor_joints.insert(k.to_string(), c);
         }
     }
+    let extensor_muscles = parse_extensor_muscles(call, &o, &b.model)?;
     let mtp = o.string("mtp")?;
     check_coordinate(call, &b.model, mtp.as_deref())?;
     Ok(StudySpec {
@@ -268,9 +325,70 @@ fn parse_study(opts: Map, b: &SceneBuilder) -> Result<StudySpec, String> {
         hip_height,
         gravity,
         extensor_joints,
+        extensor_muscles,
         mtp_coordinate: mtp,
         excursion: d.excursion.clone(),
     })
+}
+
+/// `extensor_groups: #{ hip: ["2"], … }` (muscle `group` labels, e.g. Bishop et al. 2021
+/// Table 3's functional groups) and `extensor_muscles: #{ hip: ["GMAX", …], … }` (names) → the
+/// muscles averaged per joint. A joint may be given by one of the two, not both; every group
+/// must have at least one muscle and every name must be a muscle of the model.
+fn parse_extensor_muscles(
+    call: &str,
+    o: &Options,
+    model: &Model,
+) -> Result<BTreeMap<String, Vec<String>>, String> {
+    let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for key in ["extensor_groups", "extensor_muscles"] {
+        let Some(m) = o.map(key)? else { continue };
+        for (joint, v) in m {
+            if !["hip", "knee", "ankle"].contains(&joint.as_str()) {
+                return Err(format!(
+                    "{call}: {key}.{joint}: the joints are hip, knee and ankle"
+                ));
+            }
+            if out.contains_key(joint.as_str()) {
+                return Err(format!(
+                    "{call}: the {joint} is given in both extensor_groups and extensor_muscles; keep one"
+                ));
+            }
+            let list: Vec<String> = v
+                .into_typed_array::<rhai::ImmutableString>()
+                .map_err(|_| format!("{call}: {key}.{joint} must be a list of strings"))?
+                .into_iter()
+                .map(|x| x.to_string())
+                .collect();
+            let muscles: Vec<String> = if key == "extensor_groups" {
+                for g in &list {
+                    if !model.muscles.iter().any(|m| m.group.as_deref() == Some(g)) {
+                        return Err(format!(
+                            "{call}: {key}.{joint}: no muscle has group '{g}' (set `group` in muscle(…))"
+                        ));
+                    }
+                }
+                model
+                    .muscles
+                    .iter()
+                    .filter(|m| m.group.as_ref().is_some_and(|g| list.contains(g)))
+                    .map(|m| m.name.clone())
+                    .collect()
+            } else {
+                for n in &list {
+                    if !model.muscles.iter().any(|m| &m.name == n) {
+                        return Err(format!("{call}: {key}.{joint}: unknown muscle '{n}'"));
+                    }
+                }
+                list
+            };
+            if muscles.is_empty() {
+                return Err(format!("{call}: {key}.{joint} is empty"));
+            }
+            out.insert(joint.to_string(), muscles);
+        }
+    }
+    Ok(out)
 }
 
 fn parse_excursion(opts: Map, b: &SceneBuilder) -> Result<ExcursionSpec, String> {
@@ -396,30 +514,36 @@ pub fn register_study(
         },
     );
     let b = builder.clone();
-    let add_reserve =
-        move |coordinate: &str, bound: Option<f64>, pos: Position| -> CallResult<()> {
-            if b.borrow().model.coordinate_index(coordinate).is_none() {
-                return fail(format!("reserve: unknown coordinate '{coordinate}'"), pos);
-            }
-            if let Some(x) = bound
+    let add_reserve = move |coordinate: &str,
+                            bound: Option<f64>,
+                            optimal_force: Option<f64>,
+                            pos: Position|
+          -> CallResult<()> {
+        if b.borrow().model.coordinate_index(coordinate).is_none() {
+            return fail(format!("reserve: unknown coordinate '{coordinate}'"), pos);
+        }
+        for (key, value) in [("bound", bound), ("optimal_force", optimal_force)] {
+            if let Some(x) = value
                 && !(x.is_finite() && x > 0.0)
             {
                 return fail(
-                    format!("reserve(\"{coordinate}\"): bound must be > 0, got {x}"),
+                    format!("reserve(\"{coordinate}\"): {key} must be > 0, got {x}"),
                     pos,
                 );
             }
-            b.borrow_mut().study.reserves.push(ReserveSpec {
-                coordinate: coordinate.to_string(),
-                bound,
-            });
-            Ok(())
-        };
+        }
+        b.borrow_mut().study.reserves.push(ReserveSpec {
+            coordinate: coordinate.to_string(),
+            bound,
+            optimal_force,
+        });
+        Ok(())
+    };
     let r1 = add_reserve.clone();
     engine.register_fn(
         "reserve",
         move |ctx: NativeCallContext, coordinate: &str| -> CallResult<()> {
-            r1(coordinate, None, ctx.call_position())
+            r1(coordinate, None, None, ctx.call_position())
         },
     );
     engine.register_fn(
@@ -427,10 +551,13 @@ pub fn register_study(
         move |ctx: NativeCallContext, coordinate: &str, opts: Map| -> CallResult<()> {
             let pos = ctx.call_position();
             let call = format!("reserve(\"{coordinate}\")");
-            let bound = Options::new(&call, opts, &["bound"])
-                .and_then(|o| o.has("bound").then(|| o.number("bound")).transpose())
+            let (bound, optimal_force) = Options::new(&call, opts, &["bound", "optimal_force"])
+                .and_then(|o| {
+                    let get = |k| o.has(k).then(|| o.number(k)).transpose();
+                    Ok((get("bound")?, get("optimal_force")?))
+                })
                 .or_else(|e| fail(e, pos))?;
-            add_reserve(coordinate, bound, pos)
+            add_reserve(coordinate, bound, optimal_force, pos)
         },
     );
     let b = builder.clone();

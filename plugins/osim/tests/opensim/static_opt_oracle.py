@@ -20,9 +20,9 @@ The problem built here is the scene's, term by term:
   [0.1336, -0.0220, -0.0043] of R_pes (scene `ground_contact`).
 * Reserves/residuals: CoordinateActuators `reserve_<coordinate>` with controls in (-inf, inf)
   on pelvis_tilt, pelvis_list, pelvis_rotation, pelvis_tx, pelvis_ty, pelvis_tz and every L_*
-  coordinate (all unlocked), and on R_mtp_angle with optimal_force 1 and controls in
-  [-738, 738] (|tau| <= 738 N m, cost tau^2 as in Paleomech's `Reserve { optimal_force: 1,
-  cost_weight: 1 }`), and on R_hip_abduction, R_hip_rotation, R_knee_varus and R_knee_rotation
+  coordinate (all unlocked), and on R_mtp_angle with optimal_force 738 and controls in
+  [-1, 1] (|tau| <= 738 N m, cost (tau/738)^2 as in Paleomech's `Reserve { optimal_force: 738,
+  cost_weight: 1 }`, OpenSim's own way to bound a reserve), and on R_hip_abduction, R_hip_rotation, R_knee_varus and R_knee_rotation
   with optimal_force 1 and controls (-inf, inf) (muscles cross these, so the cost tau^2 must be
   Paleomech's). The unbounded ones get optimal_force 1000 (`--reserve-optimal-force`),
   not Paleomech's 1: no muscle crosses those coordinates (the 6 pelvis DOFs move the whole
@@ -151,7 +151,9 @@ def build_model(repo, decoupled_force):
     model.addForce(grf)
     reserves = [(c, None, decoupled_force) for c in UNBOUNDED_RESERVES]
     reserves += [(c, None, 1.0) for c in CROSSED_RESERVES]
-    reserves += [(c, b, 1.0) for c, b in BOUNDED_RESERVES.items()]
+    # A bounded reserve as OpenSim sets one up: optimal_force = the bound, controls in [-1, 1]
+    # (|tau| <= bound, cost (tau/bound)^2), as Paleomech's `ReserveSpec::effective_optimal_force`.
+    reserves += [(c, 1.0, b) for c, b in BOUNDED_RESERVES.items()]
     for coord, bound, optimal_force in reserves:
         a = osim.CoordinateActuator(coord)
         a.setName("reserve_" + coord)
