@@ -16,3 +16,4 @@ pub mod physiology;
 pub mod prelude;
 pub mod rom;
 pub mod scene;
+pub mod sweep;

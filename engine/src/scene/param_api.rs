@@ -1,5 +1,7 @@
-//! The scene verb `param(name, #{ nominal, lo, hi, unit, source })`: a guessed input declared
-//! with its plausible range and its source, used in the script like a number. The value is the
+//! The scene verb `param(name, #{ nominal, lo, hi, unit, source, dist?, sd? })`: a guessed input
+//! declared with its plausible range and its source, used in the script like a number. `dist`
+//! (default "uniform"; "normal", "lognormal" with `sd`, "triangular") is what a sweep draws it
+//! from (`crate::sweep::Distribution`). The value is the
 //! nominal one unless the scene is loaded with an override (`paleomech sensitivity`, sweeps),
 //! so every guess's influence can be measured without editing the script.
 //!
@@ -15,6 +17,7 @@ use rhai::{Engine, EvalAltResult, Map, NativeCallContext, Position};
 
 use super::api::SceneBuilder;
 use super::options::Options;
+use crate::sweep::Distribution;
 
 type CallResult<T> = Result<T, Box<EvalAltResult>>;
 
@@ -39,11 +42,17 @@ pub struct ParamSpec {
     pub source: String,
     /// The value the script used (the nominal one or the override).
     pub value: f64,
+    /// What a sweep draws it from.
+    pub distribution: Distribution,
 }
 
 fn param_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<f64, String> {
     let call = format!("param(\"{name}\")");
-    let o = Options::new(&call, opts, &["nominal", "lo", "hi", "unit", "source"])?;
+    let o = Options::new(
+        &call,
+        opts,
+        &["nominal", "lo", "hi", "unit", "source", "dist", "sd"],
+    )?;
     let (nominal, lo, hi) = (o.number("nominal")?, o.number("lo")?, o.number("hi")?);
     if !(nominal.is_finite() && lo.is_finite() && hi.is_finite() && lo <= nominal && nominal <= hi)
     {
@@ -62,6 +71,10 @@ fn param_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<f64, String
         )
     })?;
     let unit = o.string("unit")?.unwrap_or_else(|| "1".into());
+    let dist = o.string("dist")?.unwrap_or_else(|| "uniform".into());
+    let sd = o.has("sd").then(|| o.number("sd")).transpose()?;
+    let distribution = Distribution::new(name, &dist, nominal, lo, hi, sd)
+        .map_err(|e| format!("{call}: {e}"))?;
     if b.params.iter().any(|p| p.name == name) {
         return Err(format!(
             "{call}: a parameter \"{name}\" is already declared"
@@ -80,6 +93,7 @@ fn param_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<f64, String
         unit,
         source,
         value,
+        distribution,
     });
     Ok(value)
 }
