@@ -106,9 +106,9 @@ const VARIANTS: [&str; 4] = ["1", "2", "3", "4"];
 
 fn coelophysis_rows(r: &Value) -> Vec<Row> {
     let lam = |p: &str, v: &str| find(r, p, v).lambda();
-    let ordered = VARIANTS
-        .iter()
-        .all(|v| lam("upright", v) > lam("semi_crouched", v) && lam("semi_crouched", v) > lam("crouched", v));
+    let ordered = VARIANTS.iter().all(|v| {
+        lam("upright", v) > lam("semi_crouched", v) && lam("semi_crouched", v) > lam("crouched", v)
+    });
     let mut ratios = Vec::new();
     for p in POSTURES {
         ratios.push(lam(p, "3") / lam(p, "1"));
@@ -120,11 +120,9 @@ fn coelophysis_rows(r: &Value) -> Vec<Row> {
         .filter(|(p, v)| lam(p, v) < 1.0)
         .map(|(p, v)| format!("{p}/{v}"))
         .collect();
-    let v4_lowest = POSTURES.iter().all(|p| {
-        VARIANTS
-            .iter()
-            .all(|v| lam(p, "4") <= lam(p, v) + 1e-12)
-    });
+    let v4_lowest = POSTURES
+        .iter()
+        .all(|p| VARIANTS.iter().all(|v| lam(p, "4") <= lam(p, v) + 1e-12));
     let mtp = combos(r)
         .iter()
         .filter_map(|c| c.num("mtp_reserve_share"))
@@ -139,8 +137,15 @@ fn coelophysis_rows(r: &Value) -> Vec<Row> {
         .count();
     let (best_name, best) = paper12
         .iter()
-        .map(|c| (format!("{}/{}", c.text("posture"), c.text("variant")), c.lambda()))
-        .fold((String::new(), f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        .map(|c| {
+            (
+                format!("{}/{}", c.text("posture"), c.text("variant")),
+                c.lambda(),
+            )
+        })
+        .fold((String::new(), f64::NEG_INFINITY), |a, b| {
+            if b.1 > a.1 { b } else { a }
+        });
     let above = paper12.iter().filter(|c| c.lambda() >= 2.5).count();
     let u_max = paper12
         .iter()
@@ -166,7 +171,11 @@ fn coelophysis_rows(r: &Value) -> Vec<Row> {
             paper: "similar".into(),
             ours: format!(
                 "λ*(3)/λ*(1) = {}",
-                ratios.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>().join(", ")
+                ratios
+                    .iter()
+                    .map(|x| format!("{x:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             ok: similar,
             reason: "with digit III on the body midline the hip's frontal-plane moment limits variant 1 (2 BW for every MTU, including the hip abductors of group 4), while variant 3 gives group 4 2.8–21 BW; our abductor attachments are estimates (no scans), so their moment arms are the likely difference",
@@ -298,7 +307,11 @@ fn validation_rows(ostrich: &Value, human: &Value) -> Vec<Row> {
             paper: "7.1–10.8 m/s".into(),
             ours: format!(
                 "{} m/s (provisional: speed_verified false)",
-                speeds.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(", ")
+                speeds
+                    .iter()
+                    .map(|x| format!("{x:.1}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             ok: speeds.iter().all(|x| (7.1..=10.8).contains(x)) && !speeds.is_empty(),
             reason: "the BIRDS coefficients are an unverified secondary transcription",

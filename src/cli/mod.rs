@@ -17,6 +17,8 @@ pub mod rom;
 mod run;
 mod sensitivity;
 mod study_output;
+mod sweep;
+mod sweep_svg;
 
 use std::path::PathBuf;
 
@@ -99,6 +101,10 @@ pub enum Command {
     /// One-at-a-time sensitivity of the maximal load to every `param` the scene declares
     /// (sensitivity.csv, a tornado plot sensitivity.svg).
     Sensitivity(sensitivity::SensitivityArgs),
+    /// Monte Carlo, Latin-hypercube, Sobol or grid sweep of the maximal load over the scene's
+    /// `param`s (samples.csv, summary.json, plots); `sweep merge DIR` joins shards, `sweep slurm`
+    /// writes and submits a Slurm job array.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Runs one parsed command.
@@ -129,6 +135,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::ExportOsim(args) => export_osim::export_osim_command(&args),
         Command::Continuity(args) => continuity::continuity_command(&args),
         Command::Sensitivity(args) => sensitivity::sensitivity_command(&args),
+        Command::Sweep(args) => sweep::sweep_command(&args),
     }
 }
 

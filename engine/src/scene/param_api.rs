@@ -73,8 +73,8 @@ fn param_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<f64, String
     let unit = o.string("unit")?.unwrap_or_else(|| "1".into());
     let dist = o.string("dist")?.unwrap_or_else(|| "uniform".into());
     let sd = o.has("sd").then(|| o.number("sd")).transpose()?;
-    let distribution = Distribution::new(name, &dist, nominal, lo, hi, sd)
-        .map_err(|e| format!("{call}: {e}"))?;
+    let distribution =
+        Distribution::new(name, &dist, nominal, lo, hi, sd).map_err(|e| format!("{call}: {e}"))?;
     if b.params.iter().any(|p| p.name == name) {
         return Err(format!(
             "{call}: a parameter \"{name}\" is already declared"

@@ -48,9 +48,9 @@ impl Design {
             ("grid", None) => Err(SweepError::Design(
                 "the grid design needs --grid name=lo:hi:n,… (or name=n)".into(),
             )),
-            (other, Some(_)) if other != "grid" => Err(SweepError::Design(
-                "--grid goes with --design grid".into(),
-            )),
+            (other, Some(_)) if other != "grid" => {
+                Err(SweepError::Design("--grid goes with --design grid".into()))
+            }
             (other, _) => Err(SweepError::Design(format!(
                 "unknown design \"{other}\"; use mc, lhs, sobol or grid"
             ))),

@@ -123,7 +123,12 @@ impl Distribution {
                 )));
             }
         };
-        if sd.is_some() && matches!(d, Distribution::Uniform { .. } | Distribution::Triangular { .. }) {
+        if sd.is_some()
+            && matches!(
+                d,
+                Distribution::Uniform { .. } | Distribution::Triangular { .. }
+            )
+        {
             return Err(bad(format!("dist \"{dist}\" takes no sd")));
         }
         Ok(d)
@@ -277,7 +282,9 @@ mod tests {
     #[test]
     fn bad_distributions_are_refused_with_the_reason() {
         let e = |d: &str, lo: f64, hi: f64, sd: Option<f64>| {
-            Distribution::new("wrap", d, 1.0, lo, hi, sd).unwrap_err().to_string()
+            Distribution::new("wrap", d, 1.0, lo, hi, sd)
+                .unwrap_err()
+                .to_string()
         };
         assert!(e("uniform", 2.0, 1.0, None).contains("below hi"));
         assert!(e("normal", 0.0, 2.0, None).contains("needs sd"));

@@ -7,8 +7,10 @@
 pub mod design;
 pub mod distribution;
 pub mod random;
+pub mod run;
 pub mod sobol;
 pub mod stats;
+pub mod table;
 
 pub use design::{Design, Plan};
 pub use distribution::Distribution;

@@ -57,7 +57,10 @@ mod tests {
         let mean = sum / n as f64;
         let var = sum2 / n as f64 - mean * mean;
         // Mean 1/2 and variance 1/12 within 5 standard errors.
-        assert!((mean - 0.5).abs() < 5.0 * (1.0 / 12.0 / n as f64).sqrt(), "{mean}");
+        assert!(
+            (mean - 0.5).abs() < 5.0 * (1.0 / 12.0 / n as f64).sqrt(),
+            "{mean}"
+        );
         assert!((var - 1.0 / 12.0).abs() < 2e-3, "{var}");
         for b in bins {
             assert!((b as f64 - 20_000.0).abs() < 5.0 * 134.2, "{bins:?}");

@@ -148,8 +148,16 @@ mod tests {
             x[0].sin() + a * x[1].sin().powi(2) + b * x[2].powi(4) * x[0].sin()
         });
         for j in 0..3 {
-            assert!((got[j].first - want_first[j]).abs() < 1e-2, "S{j} {:?}", got[j]);
-            assert!((got[j].total - want_total[j]).abs() < 1e-2, "ST{j} {:?}", got[j]);
+            assert!(
+                (got[j].first - want_first[j]).abs() < 1e-2,
+                "S{j} {:?}",
+                got[j]
+            );
+            assert!(
+                (got[j].total - want_total[j]).abs() < 1e-2,
+                "ST{j} {:?}",
+                got[j]
+            );
             assert!(got[j].first_ci[0] <= got[j].first && got[j].first <= got[j].first_ci[1]);
         }
     }
@@ -159,7 +167,10 @@ mod tests {
     #[test]
     fn g_function_indices_to_1e_2_at_1e5_samples() {
         let a = [0.0, 1.0, 4.5, 9.0, 99.0, 99.0, 99.0, 99.0];
-        let vj: Vec<f64> = a.iter().map(|a| 1.0 / (3.0 * (1.0 + a) * (1.0 + a))).collect();
+        let vj: Vec<f64> = a
+            .iter()
+            .map(|a| 1.0 / (3.0 * (1.0 + a) * (1.0 + a)))
+            .collect();
         let prod: f64 = vj.iter().map(|v| 1.0 + v).product();
         let v = prod - 1.0;
         let got = indices(8, 100_000, 0.0, 1.0, |x| {
@@ -171,8 +182,16 @@ mod tests {
         for j in 0..8 {
             let first = vj[j] / v;
             let total = vj[j] * prod / (1.0 + vj[j]) / v;
-            assert!((got[j].first - first).abs() < 1e-2, "S{j} {:?} vs {first}", got[j]);
-            assert!((got[j].total - total).abs() < 1e-2, "ST{j} {:?} vs {total}", got[j]);
+            assert!(
+                (got[j].first - first).abs() < 1e-2,
+                "S{j} {:?} vs {first}",
+                got[j]
+            );
+            assert!(
+                (got[j].total - total).abs() < 1e-2,
+                "ST{j} {:?} vs {total}",
+                got[j]
+            );
         }
     }
 
