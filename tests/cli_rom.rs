@@ -144,10 +144,14 @@ fn ostrich_knee_map_has_viable_and_blocked_poses_beside_the_model_ranges() {
 #[test]
 fn ostrich_hip_map_needs_the_articular_surfaces_left_out() {
     // The hip meshes overlap at the articular surfaces (femoral head radius ≈ 18 mm, acetabular
-    // bone from 16 mm): with every triangle tested, no pose is viable.
-    let (all, rows) = rom("R_hip", &[]);
+    // bone from 16 mm): with every triangle tested (an explicit --ignore-within 0, so no
+    // default), no pose is viable, and the summary says what to set.
+    let (all, rows) = rom("R_hip", &["--ignore-within", "0"]);
     assert_eq!(num(&all["viable"]), 0.0);
     assert!(rows.iter().all(|r| r[3] == 0.0));
+    assert!(all["default_applied"].is_null());
+    let advice = all["no_viable_advice"].as_str().expect("advice");
+    assert!(advice.contains("ignore_within"), "{advice}");
     assert!(all["extremes"]["flexion"]["viable_min_deg"].is_null());
     assert_eq!(all["extremes"]["flexion"]["coordinate"], "R_hip_extension");
     // Without the triangles within 30 mm of the joint centre some poses are viable.
@@ -667,4 +671,51 @@ fn knee_connected_region_is_reported_and_drives_the_suggested_ranges() {
     assert!(
         (num(&w["range_deg"][1]) - num(&v["extremes"]["flexion"]["viable_max_deg"])).abs() < 1e-9
     );
+}
+
+/// Runs `rom` on the ostrich with `--step STEP` and no other option; returns the JSON summary.
+fn rom_default(joint: &str, step: &str) -> Value {
+    let csv = temp_csv(&format!("default_{joint}_{step}.csv"));
+    let csv_s = csv.to_string_lossy().into_owned();
+    let args = [
+        "rom",
+        "scenes/ostrich",
+        "--joint",
+        joint,
+        "--step",
+        step,
+        "--out",
+        &csv_s,
+    ];
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON summary")
+}
+
+/// Without options the touching hip gets the default articulation (neutral clearance, Demuth et
+/// al.'s translation search, articular criterion from the neutral contact): viable poses around
+/// neutral, and the summary names the default. The knee, free at neutral, keeps the plain
+/// interpenetration test.
+#[test]
+fn the_default_articulates_the_touching_hip_and_keeps_the_free_knee() {
+    let v = rom_default("R_hip", "45");
+    let d = &v["default_applied"];
+    assert_eq!(d["name"], "neutral_clearance_translation_search", "{d:#}");
+    assert!(d["description"].as_str().unwrap().contains("neutral clearance"));
+    let t = d["neutral_clearance_m"].as_array().expect("clearance");
+    let len = t.iter().map(|x| num(x).powi(2)).sum::<f64>().sqrt();
+    assert!(len > 0.0 && len < 0.02, "{d:#}");
+    assert!(num(&d["neutral_contact_pairs_before_clearance"]) > 0.0);
+    assert!(num(&v["viable"]) > 0.0, "{v:#}");
+    assert_eq!(v["neutral_viable"], true);
+    assert!(num(&v["translations"]["box_half_width_m"]) == 0.003);
+    assert!(num(&v["articular"]["vertices"]) > 0.0);
+    let k = rom_default("knee", "45");
+    assert_eq!(k["default_applied"]["name"], "free_at_neutral");
+    assert!(k["translations"].is_null() && k["articular"].is_null());
+    assert!(num(&k["viable"]) > 0.0);
 }

@@ -78,7 +78,7 @@ fn the_verb_and_the_command_make_the_same_map_and_write_its_ranges() {
 fn a_map_with_no_viable_pose_says_what_to_set() {
     let Err(e) = load(
         "import_osim(\"model/Rankin2016_Ostrich.osim\");\n\
-         rom(\"R_hip\", #{ step_deg: 30 });\n",
+         rom(\"R_hip\", #{ step_deg: 30, ignore_within: 0.0 });\n",
     ) else {
         panic!("the Rankin hip touches at neutral: no pose is viable with every triangle kept");
     };
@@ -89,4 +89,57 @@ fn a_map_with_no_viable_pose_says_what_to_set() {
         "{}",
         p.message
     );
+}
+
+/// Without options the verb and the command apply the same default (the hip touches at neutral:
+/// neutral clearance, translation search, articular criterion) and make the same map; the build
+/// report names the default.
+#[test]
+fn the_verb_and_the_command_apply_the_same_default() {
+    let scene = load(
+        "import_osim(\"model/Rankin2016_Ostrich.osim\");\n\
+         rom(\"R_hip\", #{ step_deg: 45 });\n",
+    )
+    .unwrap();
+    let r = &scene.build.roms[0];
+    assert!(r.viable > 0, "{r:?}");
+    assert_eq!(
+        r.default_applied.as_deref(),
+        Some("neutral_clearance_translation_search")
+    );
+    assert!(r.settings.contains("neutral clearance"), "{}", r.settings);
+    let out = std::env::temp_dir().join(format!(
+        "paleomech-scene-rom-default-{}.csv",
+        std::process::id()
+    ));
+    let o = Command::new(env!("CARGO_BIN_EXE_paleomech"))
+        .args(["rom", "scenes/ostrich", "--joint", "R_hip", "--step", "45", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cli: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(cli["viable"].as_u64().unwrap() as usize, r.viable);
+    assert_eq!(cli["poses"].as_u64().unwrap() as usize, r.poses);
+    assert_eq!(
+        cli["default_applied"]["name"],
+        "neutral_clearance_translation_search"
+    );
+    for s in cli["suggested_coordinate_ranges"].as_array().unwrap() {
+        let (Some(name), Some(range)) = (s["coordinate"].as_str(), s["range_deg"].as_array())
+        else {
+            continue;
+        };
+        let deg = r.ranges_deg.iter().find(|(n, _)| n == name).unwrap().1;
+        assert!((deg[0] - range[0].as_f64().unwrap()).abs() < 1e-9, "{name}");
+        assert!((deg[1] - range[1].as_f64().unwrap()).abs() < 1e-9, "{name}");
+    }
+    let report = scene.build.report(None);
+    assert_eq!(
+        report["roms"][0]["default_applied"],
+        "neutral_clearance_translation_search"
+    );
+    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(out.with_file_name("rom_R_hip.json"));
 }

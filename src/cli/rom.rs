@@ -2,10 +2,17 @@
 //! motion of one joint (Manafzadeh & Padian 2018; docs/algorithms.md §D). Every pose of a z–y′–x″
 //! grid (flexion ±180°, abduction ±90°, long-axis rotation ±180°, `--step` degrees apart) is
 //! classified as viable when the child bone does not interpenetrate the parent bone when
-//! rotated about the joint centre. No articulation (joint-spacing) criterion is applied.
-//! `--ignore-within R` leaves the triangles lying entirely within R metres of the joint centre
-//! (the articular surfaces) out of the collision test: bone models without cartilage, such as
-//! the Rankin et al. ostrich hip, overlap there at every pose, so without it no pose is viable.
+//! rotated about the joint centre. `--ignore-within R` leaves the triangles lying entirely within
+//! R metres of the joint centre (the articular surfaces) out of the collision test.
+//!
+//! **Default.** With none of `--ignore-within`, `--articular`, `--translations`, the engine's
+//! default ([`paleomech_engine::rom::auto`], [`paleomech_engine::rom::prepare_joint_default`])
+//! applies: bones free at neutral get the interpenetration test alone; bones that touch at
+//! neutral (bone models without cartilage, such as the Rankin et al. ostrich hip) are moved
+//! apart by the shortest translation that frees the neutral pose, then mapped with Demuth et al.'s
+//! translation search and an articular criterion derived from the neutral contact. The summary's
+//! `default_applied` names it; a default map with no viable pose is an error that says what to
+//! set. An explicit map with no viable pose is written, with `no_viable_advice`.
 //!
 //! **Bones.** Each body's meshes are read, scaled to metres with their units, placed in the body
 //! frame with their offsets and merged into one mesh. The proximal joint frame is the joint's
@@ -49,8 +56,9 @@ use clap::Args;
 use paleomech_engine::model::CoordinateKind;
 use paleomech_engine::rom::joint_setup::CONNECTED_RULE;
 use paleomech_engine::rom::{
-    ArticularOptions, AxisExtremes, JcsMapping, MapOptions, RomGrid, RomMap, SuggestedRange,
-    apply_ranges, map_rom, neutral_contacts, prepare_joint_with, suggested_ranges,
+    ArticularOptions, AutoOptions, AxisExtremes, DefaultApplied, JcsMapping, MapOptions, RomGrid,
+    RomMap, SuggestedRange, apply_ranges, map_rom, neutral_contacts, no_viable_advice,
+    prepare_joint_default, prepare_joint_with, suggested_ranges,
 };
 use paleomech_rerun::record::{log, path as entity_path};
 use paleomech_rerun::{RecordProblems, Recording, RecordingSink};
@@ -77,9 +85,10 @@ pub struct RomArgs {
     /// Leave out of the collision test every triangle of either bone that lies entirely within
     /// this distance (m) of the joint centre: the articular surfaces, which overlap at every pose
     /// in bone models without cartilage (e.g. 0.03 for the ostrich hip, whose femoral head of
-    /// radius ≈ 0.018 m meets acetabular bone 0.016 m from the centre). Default 0: keep all.
-    #[arg(long, default_value_t = 0.0, value_name = "METRES")]
-    pub ignore_within: f64,
+    /// radius ≈ 0.018 m meets acetabular bone 0.016 m from the centre). Not given: keep all
+    /// (and, with no --articular or --translations either, the default articulation applies).
+    #[arg(long, value_name = "METRES")]
+    pub ignore_within: Option<f64>,
     /// Also require the joint to stay articulated (Demuth et al.'s rule: the mean distance of the
     /// child's articular vertices to the parent bone stays ≤ 1.07 × its neutral value); the
     /// articular vertices are the child's vertices within this distance (m) of the parent bone in
@@ -150,10 +159,10 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             args.step
         )));
     }
-    if !(args.ignore_within.is_finite() && args.ignore_within >= 0.0) {
+    let ignore_within = args.ignore_within.unwrap_or(0.0);
+    if !(ignore_within.is_finite() && ignore_within >= 0.0) {
         return Err(CliError::user(format!(
-            "--ignore-within must be a distance ≥ 0 in metres, got {}",
-            args.ignore_within
+            "--ignore-within must be a distance ≥ 0 in metres, got {ignore_within}"
         )));
     }
     let grid = RomGrid::with_step(args.step).map_err(|e| CliError::user(e.to_string()))?;
@@ -213,31 +222,52 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         Some(p) => Recording::open(&RecordingSink::File(p.clone()), "paleomech_rom")
             .map_err(|e| CliError::user(format!("--rrd: {e}")))?,
     };
-    let prepared = prepare_joint_with(
-        model,
-        joint,
-        args.ignore_within,
-        args.articular.map(|within| ArticularOptions {
-            within,
-            radius: args.articular_radius,
-            target: args.articular_target,
-        }),
-        translations,
-    )
+    let explicit = args.ignore_within.is_some() || args.articular.is_some() || args.translations;
+    let prepared = if explicit {
+        prepare_joint_with(
+            model,
+            joint,
+            ignore_within,
+            args.articular.map(|within| ArticularOptions {
+                within,
+                radius: args.articular_radius,
+                target: args.articular_target,
+            }),
+            translations,
+        )
+    } else {
+        prepare_joint_default(model, joint, AutoOptions::default())
+    }
     .map_err(CliError::user)?;
+    let default_applied = prepared.default;
+    let translations = match default_applied {
+        Some(DefaultApplied::Articulated(a)) => Some(a.options.box_half_width),
+        _ => translations,
+    };
     let neutral_contacts = neutral_contacts(&prepared);
     let articular_summary = prepared.joint.articular().map(|a| {
         json!({
             "vertices": a.vertices.len(),
-            "within_m": args.articular,
-            "radius_m": args.articular_radius,
+            "within_m": match default_applied {
+                Some(DefaultApplied::Articulated(d)) => Some(d.options.articular_within),
+                _ => args.articular,
+            },
+            "radius_m": match default_applied {
+                Some(DefaultApplied::Articulated(d)) => Some(d.articular_radius),
+                _ => args.articular_radius,
+            },
             "neutral_mean_distance_m": a.neutral_mean,
             "target_m": a.target,
-            "target_from": if args.articular_target.is_some() { "--articular-target" } else { "neutral mean distance" },
+            "target_from": match (args.articular_target, default_applied) {
+                (Some(_), _) => "--articular-target",
+                (None, Some(DefaultApplied::Articulated(_))) => "neutral mean distance after the neutral clearance (default)",
+                _ => "neutral mean distance",
+            },
             "bounds_m": [a.lower, a.upper],
         })
     });
-    let (rom_joint, ignored) = (prepared.joint, prepared.ignored_triangles);
+    let rom_joint_has_articular = prepared.joint.articular().is_some();
+    let (rom_joint, ignored) = (&prepared.joint, prepared.ignored_triangles);
     let prepare_seconds = prepare.elapsed().as_secs_f64();
 
     let bar = progress_bar(grid.len() as u64);
@@ -246,15 +276,24 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             b.inc(k);
         }
     };
-    let map = map_rom(
-        &rom_joint,
+    let mut map = map_rom(
+        rom_joint,
         &grid,
         MapOptions {
             progress: Some(&tick),
         },
     );
+    map.summary.default_applied = default_applied.map(|d| d.describe());
     if let Some(b) = &bar {
         b.finish_and_clear();
+    }
+    // Explicit options may give an empty map (reported below with advice); the default may not.
+    let advice = (map.summary.viable == 0).then(|| no_viable_advice(&prepared));
+    if let (Some(advice), Some(_)) = (&advice, default_applied) {
+        return Err(CliError::user(format!(
+            "joint '{}': none of the {} poses is viable: {advice}",
+            joint.name, map.summary.poses
+        )));
     }
 
     let out = args.out.clone().unwrap_or_else(|| {
@@ -351,7 +390,19 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             jcs.axes_info[1].describe(joint),
             jcs.axes_info[2].describe(joint)
         ),
-        "criterion": match (args.articular.is_some(), translations.is_some()) {
+        "default_applied": default_applied.map(|d| json!({
+            "name": d.name(),
+            "description": d.describe(),
+            "neutral_clearance_m": match d {
+                DefaultApplied::Articulated(a) => Some(a.clearance.translation.to_array()),
+                DefaultApplied::FreeAtNeutral => None,
+            },
+            "neutral_contact_pairs_before_clearance": match d {
+                DefaultApplied::Articulated(a) => Some(a.clearance.contact_pairs),
+                DefaultApplied::FreeAtNeutral => None,
+            },
+        })),
+        "criterion": match (rom_joint_has_articular, translations.is_some()) {
             (true, true) => "per pose, the child's translation within the box minimising Demuth et al.'s proximity + congruency cost without interpenetration; viable when one was found and the joint is articulated there (mean articular distance ≤ 1.07 × d_t, d_t = --articular-target or the neutral mean distance)",
             (true, false) => "no interpenetration of the bone meshes, and articulated (mean articular distance ≤ 1.07 × d_t, d_t = --articular-target or the neutral mean distance; Demuth et al.)",
             _ => "interpenetration of the bone meshes only (no articulation criterion)",
@@ -361,10 +412,11 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             "frame": "parent joint frame; a child point x lies at R·x + t",
             "max_viable_translation_m": s.max_viable_translation,
         })),
-        "ignore_within_m": args.ignore_within,
+        "ignore_within_m": ignore_within,
         "ignored_triangles": { "parent": ignored[0], "child": ignored[1] },
         "poses": s.poses,
         "viable": s.viable,
+        "no_viable_advice": advice,
         "penetrating": s.penetrating,
         "disarticulated": s.disarticulated,
         "articular_within_m": args.articular,

@@ -73,6 +73,9 @@ pub struct RomRecord {
     pub written: bool,
     /// The map's settings, in words.
     pub settings: String,
+    /// The default applied when no option was given ("free_at_neutral" or
+    /// "neutral_clearance_translation_search"; see `rom::auto`), else `None`.
+    pub default_applied: Option<String>,
 }
 
 /// The reference model declared by `reference_osim`.
@@ -198,7 +201,8 @@ impl BuildLog {
                     .map(|(c, x)| (c.clone(), json!(x)))
                     .collect();
                 json!({ "joint": r.joint, "ranges_deg": ranges, "viable": r.viable,
-                        "poses": r.poses, "ranges_written": r.written, "settings": r.settings })
+                        "poses": r.poses, "ranges_written": r.written, "settings": r.settings,
+                        "default_applied": r.default_applied })
             })
             .collect();
         let articulation: Vec<Value> = self

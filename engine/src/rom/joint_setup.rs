@@ -13,8 +13,10 @@
 use glam::{DAffine3, DMat3, DVec3};
 use serde_json::{Value, json};
 
+use super::auto::prepare_default;
 use super::{
-    ArticularSelection, ArticularSpec, JointBones, RomExtremes, RomJoint, TranslationSearch,
+    ArticularSelection, ArticularSpec, AutoOptions, DefaultApplied, JointBones, RomExtremes,
+    RomJoint, TranslationSearch,
 };
 use crate::geometry::acs::AnatomicalFrame;
 use crate::geometry::mesh::TriMesh;
@@ -152,6 +154,9 @@ pub struct PreparedJoint {
     pub ignored_triangles: [usize; 2],
     /// The proximal JCS frame in the parent body frame (origin: the joint centre).
     pub proximal_frame: AnatomicalFrame,
+    /// The default applied when the joint was prepared without explicit options
+    /// ([`prepare_joint_default`]); `None` for explicit options.
+    pub default: Option<DefaultApplied>,
 }
 
 /// Builds the [`RomJoint`] of `joint` as `paleomech rom` does: the parent and child bodies'
@@ -201,28 +206,7 @@ pub fn prepare_joint_with(
     articular: Option<ArticularOptions>,
     translations: Option<f64>,
 ) -> Result<PreparedJoint, String> {
-    let jcs = JcsMapping::of(joint)?;
-    let mut parent = bone(model, joint, &joint.parent, "parent")?;
-    let mut child = bone(model, joint, &joint.child, "child")?;
-    // Neutral pose: every coordinate of the joint at 0. A child-frame point x maps to
-    // R₀·x + t₀ in the parent joint frame; the distal JCS frame is placed so that it coincides
-    // with the proximal one there.
-    let neutral = joint.transform.pose(&vec![0.0; joint.coordinates.len()]);
-    let po = joint.parent_offset.to_affine();
-    let co = joint.child_offset.to_affine();
-    let proximal_frame = AnatomicalFrame {
-        origin: po.translation,
-        rotation: po.matrix3 * jcs.axes,
-    };
-    let distal_in_child_joint = DAffine3 {
-        matrix3: neutral.matrix3.transpose(),
-        translation: -(neutral.matrix3.transpose() * neutral.translation),
-    };
-    let distal = co * distal_in_child_joint;
-    let distal_frame = AnatomicalFrame {
-        origin: distal.translation,
-        rotation: distal.matrix3 * jcs.axes,
-    };
+    let (mut parent, mut child, proximal_frame, distal_frame) = joint_bones(model, joint)?;
     // The articular distances are measured to the whole parent bone, including the articular
     // triangles that `ignore_within` leaves out of the collision test.
     let mut spec = articular.map(|a| {
@@ -267,6 +251,68 @@ pub fn prepare_joint_with(
         joint,
         ignored_triangles,
         proximal_frame,
+        default: None,
+    })
+}
+
+/// The parent and child bones of `joint` (merged meshes in their body frames, metres) and the
+/// proximal and distal JCS frames that coincide in the neutral pose (module docs).
+fn joint_bones(
+    model: &Model,
+    joint: &Joint,
+) -> Result<(TriMesh, TriMesh, AnatomicalFrame, AnatomicalFrame), String> {
+    let jcs = JcsMapping::of(joint)?;
+    let parent = bone(model, joint, &joint.parent, "parent")?;
+    let child = bone(model, joint, &joint.child, "child")?;
+    // Neutral pose: every coordinate of the joint at 0. A child-frame point x maps to
+    // R₀·x + t₀ in the parent joint frame; the distal JCS frame is placed so that it coincides
+    // with the proximal one there.
+    let neutral = joint.transform.pose(&vec![0.0; joint.coordinates.len()]);
+    let po = joint.parent_offset.to_affine();
+    let co = joint.child_offset.to_affine();
+    let proximal_frame = AnatomicalFrame {
+        origin: po.translation,
+        rotation: po.matrix3 * jcs.axes,
+    };
+    let distal_in_child_joint = DAffine3 {
+        matrix3: neutral.matrix3.transpose(),
+        translation: -(neutral.matrix3.transpose() * neutral.translation),
+    };
+    let distal = co * distal_in_child_joint;
+    let distal_frame = AnatomicalFrame {
+        origin: distal.translation,
+        rotation: distal.matrix3 * jcs.axes,
+    };
+    Ok((parent, child, proximal_frame, distal_frame))
+}
+
+/// The map a caller gets without explicit options (none of ignore_within, articular,
+/// translations; [`super::auto`]): when the bones of `joint` do not touch at the neutral pose,
+/// the whole meshes' interpenetration test as [`prepare_joint`] with no options; when they
+/// touch, the child is moved by the shortest translation that frees the neutral pose and the
+/// joint is prepared with Demuth et al.'s translation search (±`auto.box_half_width` m) and the
+/// articular criterion derived from the neutral contact. [`PreparedJoint::default`] says which.
+/// Errors name the joint: unreadable meshes, bad frames, and bones that no translation up to
+/// `auto.max_clearance` m separates (with what to set instead).
+pub fn prepare_joint_default(
+    model: &Model,
+    joint: &Joint,
+    auto: AutoOptions,
+) -> Result<PreparedJoint, String> {
+    let (parent, child, proximal_frame, distal_frame) = joint_bones(model, joint)?;
+    let bones = JointBones {
+        proximal_mesh: &parent,
+        proximal_frame,
+        distal_mesh: &child,
+        distal_frame,
+    };
+    let (rom_joint, applied) =
+        prepare_default(&bones, auto).map_err(|e| format!("joint '{}': {e}", joint.name))?;
+    Ok(PreparedJoint {
+        joint: rom_joint,
+        ignored_triangles: [0, 0],
+        proximal_frame,
+        default: Some(applied),
     })
 }
 
@@ -294,6 +340,29 @@ pub fn neutral_contacts(prepared: &PreparedJoint) -> Value {
         "max_distance_from_centre_m": far.map(|(r, _)| r),
         "farthest_in_parent_body_m": far.map(|(_, x)| (f.origin + f.rotation * x).to_array()),
     })
+}
+
+/// Why a map of `prepared` found no viable pose and what to set, in words (for errors): where
+/// the bones touch at the neutral pose and the options that separate them, or that the default
+/// articulation or the articulation bounds rejected every pose.
+pub fn no_viable_advice(prepared: &PreparedJoint) -> String {
+    if let Some(DefaultApplied::Articulated(a)) = &prepared.default {
+        return format!(
+            "the {}, found no viable pose either: set the options yourself, e.g. a larger translation_box (--translation-box) with translations and articular, or ignore_within (e.g. {:.3} m) to leave the touching articular surfaces out",
+            a.describe(),
+            (a.clearance.farthest_contact * 1.05 * 1000.0).ceil() / 1000.0
+        );
+    }
+    let contacts = neutral_contacts(prepared);
+    match contacts["max_distance_from_centre_m"].as_f64() {
+        Some(r) => format!(
+            "the bones touch at the neutral pose ({} triangle pairs, up to {:.4} m from the joint centre): bone models without cartilage overlap at their articular surfaces, so set ignore_within (e.g. {:.3} m) or translations: true with articular, or give no option to get the default articulation",
+            contacts["triangle_pairs"],
+            r,
+            (r * 1.05 * 1000.0).ceil() / 1000.0
+        ),
+        None => "no pose of the grid keeps the joint articulated; loosen 'articular' or allow translations".to_string(),
+    }
 }
 
 /// One JCS axis: the OpenSim rotation axis it is, its sign and its direction (joint frame).

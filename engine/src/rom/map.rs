@@ -148,6 +148,11 @@ pub struct RomSummary {
     /// optimised, else null.
     #[serde(default)]
     pub max_viable_translation: Option<f64>,
+    /// The default applied when the map was made without explicit options, in words
+    /// ([`super::DefaultApplied::describe`]; set by the caller, e.g. from
+    /// [`super::PreparedJoint::default`]); null for explicit options.
+    #[serde(default)]
+    pub default_applied: Option<String>,
 }
 
 /// The result of a sweep: the grid, one verdict per pose (grid order) and the summary.
@@ -258,6 +263,7 @@ pub fn summarise(grid: &RomGrid, verdicts: &[PoseVerdict], seconds: f64) -> RomS
         connected: connected_region(grid, &viable_of(verdicts)),
         translation_half_width: None,
         max_viable_translation: None,
+        default_applied: None,
     }
 }
 

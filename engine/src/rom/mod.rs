@@ -8,6 +8,7 @@
 //! Angles: degrees in grids, maps and CSV output; radians in rotation matrices and coordinate
 //! ranges. Lengths: the unit of the meshes (metres for OpenSim geometry).
 
+pub mod auto;
 pub mod collide;
 pub mod grid;
 pub mod joint_setup;
@@ -17,14 +18,20 @@ pub mod translation;
 pub mod viability;
 
 #[cfg(test)]
+mod auto_tests;
+#[cfg(test)]
 mod region_tests;
 #[cfg(test)]
 mod tests;
 
+pub use auto::{AutoArticulation, AutoOptions, DefaultApplied, NeutralClearance, neutral_clearance,
+    prepare_default,
+};
 pub use grid::{AxisRange, GridPose, RomGrid};
 pub use joint_setup::{
     ArticularOptions, JcsMapping, PreparedJoint, SuggestedRange, apply_ranges, neutral_contacts,
-    prepare_joint, prepare_joint_with, suggested_ranges,
+    no_viable_advice,
+    prepare_joint, prepare_joint_default, prepare_joint_with, suggested_ranges,
 };
 pub use manual::{CoordinateLimit, RomViolation, check_limits, limits_from_model};
 pub use map::{
@@ -122,6 +129,22 @@ pub enum RomError {
     NoViablePose {
         /// Number of poses swept.
         poses: usize,
+    },
+    /// The default articulation cannot free the neutral pose (see [`auto`]).
+    #[error(
+        "the bones touch at the neutral pose ({contact_pairs} triangle pairs, {nearest:.4}-{farthest:.4} m from the joint centre) and no translation of the child up to {max_clearance} m frees it, so the default articulation cannot be applied: check the joint frames, or set ignore_within (e.g. {suggest:.3} m) or articular with translations explicitly"
+    )]
+    NoClearance {
+        /// Triangle pairs touching at neutral.
+        contact_pairs: usize,
+        /// Distance of the nearest contact from the joint centre (mesh unit).
+        nearest: f64,
+        /// Distance of the farthest contact from the joint centre (mesh unit).
+        farthest: f64,
+        /// The largest clearance searched (mesh unit).
+        max_clearance: f64,
+        /// A suggested ignore_within: 1.05 × the farthest contact distance (mesh unit).
+        suggest: f64,
     },
     /// Manual limits or values are malformed.
     #[error("manual ROM: {reason}")]

@@ -1,8 +1,12 @@
 //! The scene verb `rom(joint, #{ … })`: a collision-based range-of-motion map of one joint
 //! (docs/algorithms.md §D) made while the scene builds, the same engine functions as `paleomech
 //! rom`; `write_ranges: true` sets the joint's coordinate ranges from the viable region connected
-//! to the neutral pose. A map with no viable pose is an error that says why (where the bones touch
-//! at the neutral pose) and what to set.
+//! to the neutral pose. Without `ignore_within`, `articular` and `translations` the default of
+//! [`crate::rom::auto`] applies (bones touching at neutral: neutral clearance, Demuth et al.'s
+//! translation search and an articular criterion from the neutral contact), and the build
+//! report's `roms[…]` entry names it (`default_applied`, `settings`). A map with no viable pose
+//! is an error that says why (where the bones touch at the neutral pose, or that the default
+//! found nothing) and what to set.
 //!
 //! ```rhai
 //! rom("R_hip", #{ step_deg: 10, ignore_within: 0.03, write_ranges: true });
@@ -18,8 +22,8 @@ use super::options::Options;
 use crate::build::RomRecord;
 use crate::model::CoordinateKind;
 use crate::rom::{
-    ArticularOptions, JcsMapping, MapOptions, RomGrid, apply_ranges, map_rom, neutral_contacts,
-    prepare_joint_with, suggested_ranges,
+    ArticularOptions, AutoOptions, JcsMapping, MapOptions, RomGrid, apply_ranges, map_rom,
+    no_viable_advice, prepare_joint_default, prepare_joint_with, suggested_ranges,
 };
 
 type CallResult<T> = Result<T, Box<EvalAltResult>>;
@@ -101,25 +105,23 @@ fn rom_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<RomRecord, St
     };
     let grid = RomGrid::with_step(step).map_err(|e| format!("{call}: {e}"))?;
     let jcs = JcsMapping::of(joint).map_err(|e| format!("{call}: {e}"))?;
-    let prepared = prepare_joint_with(model, joint, ignore_within, articular, translations)
-        .map_err(|e| format!("{call}: {e}"))?;
-    let map = map_rom(&prepared.joint, &grid, MapOptions::default());
+    let explicit = ["ignore_within", "articular", "translations"]
+        .iter()
+        .any(|k| o.has(k));
+    let prepared = if explicit {
+        prepare_joint_with(model, joint, ignore_within, articular, translations)
+    } else {
+        prepare_joint_default(model, joint, AutoOptions::default())
+    }
+    .map_err(|e| format!("{call}: {e}"))?;
+    let mut map = map_rom(&prepared.joint, &grid, MapOptions::default());
+    map.summary.default_applied = prepared.default.map(|d| d.describe());
     let s = &map.summary;
     let Some(connected) = s.connected else {
-        let contacts = neutral_contacts(&prepared);
-        let far = contacts["max_distance_from_centre_m"].as_f64();
-        let advice = match far {
-            Some(r) => format!(
-                "the bones touch at the neutral pose ({} triangle pairs, up to {:.4} m from the joint centre): bone models without cartilage overlap at their articular surfaces, so set ignore_within (e.g. {:.3} m) or translations: true with articular",
-                contacts["triangle_pairs"],
-                r,
-                (r * 1.05 * 1000.0).ceil() / 1000.0
-            ),
-            None => "no pose of the grid keeps the joint articulated; loosen 'articular' or allow translations".to_string(),
-        };
         return Err(format!(
-            "{call}: none of the {} poses is viable: {advice}",
-            s.poses
+            "{call}: none of the {} poses is viable: {}",
+            s.poses,
+            no_viable_advice(&prepared)
         ));
     };
     let suggested = suggested_ranges(model, joint, &jcs, Some(connected.extremes));
@@ -141,11 +143,15 @@ fn rom_verb(name: &str, opts: Map, b: &mut SceneBuilder) -> Result<RomRecord, St
         viable: s.viable,
         poses: s.poses,
         written,
-        settings: format!(
-            "step {step}°, ignore_within {ignore_within} m, articular {:?} m, translations {:?} m",
-            articular.map(|a| a.within),
-            translations
-        ),
+        settings: match &prepared.default {
+            Some(d) => format!("step {step}°, {}", d.describe()),
+            None => format!(
+                "step {step}°, ignore_within {ignore_within} m, articular {:?} m, translations {:?} m",
+                articular.map(|a| a.within),
+                translations
+            ),
+        },
+        default_applied: prepared.default.map(|d| d.name().to_string()),
     };
     if written {
         apply_ranges(&mut b.model, &suggested);
