@@ -8,9 +8,9 @@
 //! **Default.** With none of `--ignore-within`, `--articular`, `--translations`, the engine's
 //! default ([`paleomech_engine::rom::auto`], [`paleomech_engine::rom::prepare_joint_default`])
 //! applies: bones free at neutral get the interpenetration test alone; bones that touch at
-//! neutral (bone models without cartilage, such as the Rankin et al. ostrich hip) are moved
-//! apart by the shortest translation that frees the neutral pose, then mapped with Demuth et al.'s
-//! translation search and an articular criterion derived from the neutral contact. The summary's
+//! neutral (bone models without cartilage, such as the Rankin et al. ostrich hip) have their
+//! neutral contact zone taken as articular surface: left out of the collision test, with Demuth
+//! et al.'s articulation rule on the child's vertices at the start of the zone. The summary's
 //! `default_applied` names it; a default map with no viable pose is an error that says what to
 //! set. An explicit map with no viable pose is written, with `no_viable_advice`.
 //!
@@ -240,9 +240,9 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
     }
     .map_err(CliError::user)?;
     let default_applied = prepared.default;
-    let translations = match default_applied {
-        Some(DefaultApplied::Articulated(a)) => Some(a.options.box_half_width),
-        _ => translations,
+    let ignore_within = match default_applied {
+        Some(DefaultApplied::Articulated(a)) => a.ignore_within,
+        _ => ignore_within,
     };
     let neutral_contacts = neutral_contacts(&prepared);
     let articular_summary = prepared.joint.articular().map(|a| {
@@ -260,7 +260,7 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
             "target_m": a.target,
             "target_from": match (args.articular_target, default_applied) {
                 (Some(_), _) => "--articular-target",
-                (None, Some(DefaultApplied::Articulated(_))) => "neutral mean distance after the neutral clearance (default)",
+                (None, Some(DefaultApplied::Articulated(_))) => "neutral mean distance (default articulation)",
                 _ => "neutral mean distance",
             },
             "bounds_m": [a.lower, a.upper],
@@ -393,12 +393,16 @@ pub fn rom(args: &RomArgs) -> Result<(), CliError> {
         "default_applied": default_applied.map(|d| json!({
             "name": d.name(),
             "description": d.describe(),
-            "neutral_clearance_m": match d {
-                DefaultApplied::Articulated(a) => Some(a.clearance.translation.to_array()),
+            "neutral_contact": match d {
+                DefaultApplied::Articulated(a) => Some(json!({
+                    "triangle_pairs": a.contact.contact_pairs,
+                    "nearest_from_centre_m": a.contact.nearest,
+                    "farthest_from_centre_m": a.contact.farthest,
+                })),
                 DefaultApplied::FreeAtNeutral => None,
             },
-            "neutral_contact_pairs_before_clearance": match d {
-                DefaultApplied::Articulated(a) => Some(a.clearance.contact_pairs),
+            "ignore_within_m": match d {
+                DefaultApplied::Articulated(a) => Some(a.ignore_within),
                 DefaultApplied::FreeAtNeutral => None,
             },
         })),

@@ -3,33 +3,36 @@
 //!
 //! Bone models carry no cartilage, so the meshes of a joint often touch or cross in the model's
 //! neutral pose (the Rankin et al. 2016 ostrich hip: the femoral head cuts up to 4.7 mm into the
-//! acetabular rim). Tested with every triangle kept, no pose of such a joint is viable. When the
+//! acetabular rim and the trochanteric crest meets the antitrochanter and ilium up to 64 mm from
+//! the hip centre). Tested with every triangle kept, no pose of such a joint is viable. When the
 //! caller sets none of `ignore_within`, `articular` and `translations` and the neutral pose
 //! interpenetrates, `paleomech rom` and the scene verb `rom` apply this default:
 //!
-//! 1. **Neutral clearance.** The shortest translation t₀ of the distal bone (proximal joint frame)
-//!    that frees the neutral pose, searched along the 26 directions of the 3 × 3 × 3 lattice
-//!    (faces, edges, corners, normalised; in that order), each marched outward in steps of
-//!    `max_clearance / 16` to the first free distance and refined by 12 bisections (free end
-//!    kept); the shortest over the directions wins (ties: the earlier direction). The distal
-//!    bone is moved by t₀ (its joint centre shifts with it): this stands in for the cartilage
-//!    gap that the bone model lacks, the role of Bishop et al. (2021)'s joint spacing
-//!    (`articulate`), taken as small as the bones allow.
-//! 2. **Demuth et al. (2025)'s translation search** about the cleared joint centre: per pose the
-//!    distal bone may move inside ±`box_half_width` (per axis) to minimise the proximity +
-//!    congruency cost without interpenetration ([`super::translation`]).
-//! 3. **Articulation criterion, from the neutral contact:** the articular vertices are the distal
-//!    vertices within `articular_within` of the proximal bone at the cleared neutral pose and
-//!    within `radius_factor` × r_c of the joint centre, r_c being the smallest distance from the
-//!    centre of a vertex of a distal triangle touching the proximal bone at neutral (where the
-//!    articular contact zone starts; farther contacts such as the ostrich trochanteric crest
-//!    62 mm from the hip centre are not articular surfaces). The
-//!    target spacing d_t is the neutral mean spacing d₀ after the clearance; a pose is viable
-//!    when d̄ ≤ 1.07·d_t at its optimal translation (Demuth's rule).
+//! 1. **Measure the neutral contact**: the distal triangles that touch the proximal bone at the
+//!    neutral pose, and the smallest and largest distance r_n, r_f from the joint centre of their
+//!    vertices.
+//! 2. **The contact zone is articular surface.** Where bones without cartilage touch at neutral
+//!    is where the cartilage (and, in birds, the antitrochanter's articulation) would be, so the
+//!    triangles of both bones lying entirely within r_i = `ignore_factor`·r_f (rounded up to
+//!    1e-3 mesh unit, i.e. to the millimetre) of the joint centre are left out of the collision
+//!    test, as `ignore_within` r_i would: the neutral pose is then free, and the rest of the bones
+//!    must not interpenetrate.
+//! 3. **Demuth et al.'s articulation rule keeps the joint together** (the collision test no
+//!    longer does it near the centre): the articular vertices are the distal vertices within
+//!    `articular_within` of the whole proximal bone at neutral and within `radius_factor`·r_n of
+//!    the joint centre (the start of the contact zone: the femoral head, not the trochanteric
+//!    crest 40–80 mm out); distances are measured to the whole proximal bone, the target spacing
+//!    d_t is the neutral spacing d₀, and a pose is viable when d̄ ≤ 1.07·d_t.
 //!
-//! **Assumptions** (stated defaults, metres as in OpenSim models): `max_clearance` 0.02,
-//! `box_half_width` 0.003 (the CLI's `--translation-box` default), `articular_within` 0.01 (the
-//! README's examples), `radius_factor` 1.5. The explicit options override all of them.
+//! No per-pose translation is searched: with the contact zone left out, Demuth et al.'s search
+//! lets the ostrich femur swing through the full flexion circle, and it costs ~35× the time (add
+//! `translations` explicitly to use it). The default is refused ([`RomError::NoDefault`]) when
+//! the contact zone reaches beyond `max_zone_fraction` of the distal bone's extent from the joint
+//! centre (then the bones overlap as wholes, a misplaced joint rather than missing cartilage).
+//!
+//! **Assumptions** (stated defaults; lengths in metres as in OpenSim models): `ignore_factor`
+//! 1.05, `articular_within` 0.01 m (the README's examples), `radius_factor` 1.5,
+//! `max_zone_fraction` 0.5. Explicit options replace the whole default.
 
 use glam::{DMat3, DVec3};
 
@@ -37,84 +40,72 @@ use crate::geometry::acs::AnatomicalFrame;
 use crate::geometry::mesh::TriMesh;
 
 use super::RomError;
-use super::collide::{MeshBvh, RigidMap, Tri, intersecting_triangles, meshes_intersect};
-use super::translation::TranslationSearch;
+use super::collide::{MeshBvh, RigidMap, Tri, intersecting_triangles};
+use super::joint_setup::drop_within;
 use super::viability::{ArticularSelection, ArticularSpec, JointBones, RomJoint};
 
 /// Settings of the default articulation (lengths in the mesh unit: metres for OpenSim models).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AutoOptions {
-    /// Largest neutral clearance searched (mesh unit, > 0).
-    pub max_clearance: f64,
-    /// Half-width of Demuth's translation box about the cleared centre (mesh unit, > 0).
-    pub box_half_width: f64,
-    /// Distal vertices within this distance of the proximal bone at the cleared neutral pose are
-    /// articular (mesh unit, > 0).
+    /// The collision test leaves out triangles within this multiple of the farthest neutral
+    /// contact's distance from the joint centre (≥ 1).
+    pub ignore_factor: f64,
+    /// Distal vertices within this distance of the proximal bone at neutral are articular
+    /// (mesh unit, > 0).
     pub articular_within: f64,
     /// Articular vertices lie within this multiple of the nearest neutral contact's distance
     /// from the joint centre (> 0).
     pub radius_factor: f64,
+    /// Largest admissible left-out radius as a fraction of the distal bone's extent (its
+    /// farthest vertex from the joint centre), in (0, 1].
+    pub max_zone_fraction: f64,
 }
 
 impl Default for AutoOptions {
-    /// The stated defaults of the module docs (metres).
+    /// The stated defaults of the module docs.
     fn default() -> AutoOptions {
         AutoOptions {
-            max_clearance: 0.02,
-            box_half_width: 0.003,
+            ignore_factor: 1.05,
             articular_within: 0.01,
             radius_factor: 1.5,
+            max_zone_fraction: 0.5,
         }
     }
 }
 
 impl AutoOptions {
-    /// Checks that every length and the factor are finite and > 0.
+    /// Checks the settings (see the field docs).
     pub fn validate(&self) -> Result<(), RomError> {
-        for (name, v) in [
-            ("max_clearance", self.max_clearance),
-            ("box_half_width", self.box_half_width),
-            ("articular_within", self.articular_within),
-            ("radius_factor", self.radius_factor),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(RomError::BadArticular {
-                    reason: format!("default articulation: {name} {v} must be finite and > 0"),
-                });
-            }
+        let ok = self.ignore_factor.is_finite()
+            && self.ignore_factor >= 1.0
+            && self.articular_within.is_finite()
+            && self.articular_within > 0.0
+            && self.radius_factor.is_finite()
+            && self.radius_factor > 0.0
+            && self.max_zone_fraction > 0.0
+            && self.max_zone_fraction <= 1.0;
+        if ok {
+            Ok(())
+        } else {
+            Err(RomError::BadArticular {
+                reason: format!(
+                    "default articulation settings {self:?}: ignore_factor must be >= 1, articular_within and radius_factor > 0, max_zone_fraction in (0, 1]"
+                ),
+            })
         }
-        Ok(())
     }
 }
 
-/// Where the bones touch at the neutral pose and the shortest translation that frees it.
+/// Where the bones touch at the neutral pose (mesh unit, distances from the joint centre).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NeutralClearance {
+pub struct NeutralContact {
     /// Triangle pairs touching or crossing at the neutral pose.
     pub contact_pairs: usize,
     /// Smallest distance from the joint centre of a vertex of a distal triangle that touches the
-    /// proximal bone at neutral (mesh unit): where the articular contact zone starts.
-    pub nearest_contact: f64,
-    /// Largest such distance (mesh unit): `ignore_within` beyond it would drop every touching
-    /// distal triangle.
-    pub farthest_contact: f64,
-    /// The shortest freeing translation t₀ of the distal bone (mesh unit, proximal joint frame).
-    pub translation: DVec3,
-}
-
-/// The 26 lattice directions (x slowest, z fastest; the zero vector skipped), normalised.
-fn directions() -> Vec<DVec3> {
-    let mut out = Vec::with_capacity(26);
-    for i in -1..=1 {
-        for j in -1..=1 {
-            for k in -1..=1 {
-                if (i, j, k) != (0, 0, 0) {
-                    out.push(DVec3::new(i as f64, j as f64, k as f64).normalize());
-                }
-            }
-        }
-    }
-    out
+    /// proximal bone: where the articular contact zone starts.
+    pub nearest: f64,
+    /// Largest such distance: where it ends.
+    pub farthest: f64,
 }
 
 fn in_frame(mesh: &TriMesh, f: &AnatomicalFrame) -> Vec<Tri> {
@@ -125,22 +116,9 @@ fn in_frame(mesh: &TriMesh, f: &AnatomicalFrame) -> Vec<Tri> {
         .collect()
 }
 
-/// Measures the neutral contact of `bones` (every triangle kept) and, when the bones touch,
-/// the shortest translation (mesh unit, proximal joint frame, at most `max_clearance` long) that
-/// frees the neutral pose (module docs, step 1).
-///
-/// Returns `Ok(None)` when the neutral pose is already free. Errors: an empty mesh, a bad
-/// `max_clearance`, or no translation up to `max_clearance` frees the pose (the error says so
-/// and what to set).
-pub fn neutral_clearance(
-    bones: &JointBones,
-    max_clearance: f64,
-) -> Result<Option<NeutralClearance>, RomError> {
-    if !(max_clearance.is_finite() && max_clearance > 0.0) {
-        return Err(RomError::BadArticular {
-            reason: format!("default articulation: max_clearance {max_clearance} must be > 0"),
-        });
-    }
+/// Measures where `bones` touch at the neutral pose, every triangle kept (module docs, step 1).
+/// Returns `Ok(None)` when they do not touch. Errors: an empty mesh.
+pub fn neutral_contact(bones: &JointBones) -> Result<Option<NeutralContact>, RomError> {
     let empty = |which| RomError::BadMesh {
         which,
         reason: "mesh has no triangles".into(),
@@ -149,15 +127,14 @@ pub fn neutral_clearance(
         .ok_or_else(|| empty("proximal"))?;
     let d = MeshBvh::new(in_frame(bones.distal_mesh, &bones.distal_frame))
         .ok_or_else(|| empty("distal"))?;
-    let at = |t: DVec3| RigidMap {
+    let identity = RigidMap {
         rotation: DMat3::IDENTITY,
-        translation: t,
+        translation: DVec3::ZERO,
     };
-    let contacts = intersecting_triangles(&p, &d, &at(DVec3::ZERO));
+    let contacts = intersecting_triangles(&p, &d, &identity);
     if contacts.is_empty() {
         return Ok(None);
     }
-    // Distances from the joint centre of the vertices of the touching distal triangles.
     let (mut nearest, mut farthest) = (f64::INFINITY, 0.0f64);
     for (_, t) in &contacts {
         for v in t {
@@ -165,96 +142,105 @@ pub fn neutral_clearance(
             farthest = farthest.max(v.length());
         }
     }
-    let free = |t: DVec3| !meshes_intersect(&p, &d, &at(t));
-    const MARCH: usize = 16;
-    const BISECT: usize = 12;
-    let mut best: Option<(f64, DVec3)> = None;
-    for dir in directions() {
-        let mut lo = 0.0;
-        let mut hi = None;
-        for k in 1..=MARCH {
-            let s = max_clearance * k as f64 / MARCH as f64;
-            if free(dir * s) {
-                hi = Some(s);
-                break;
-            }
-            lo = s;
-        }
-        let Some(mut hi) = hi else { continue };
-        for _ in 0..BISECT {
-            let mid = 0.5 * (lo + hi);
-            if free(dir * mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        if best.is_none_or(|(s, _)| hi < s) {
-            best = Some((hi, dir * hi));
-        }
-    }
-    let Some((_, translation)) = best else {
-        return Err(RomError::NoClearance {
-            contact_pairs: contacts.len(),
-            nearest,
-            farthest,
-            max_clearance,
-            suggest: (farthest * 1.05 * 1000.0).ceil() / 1000.0,
-        });
-    };
-    Ok(Some(NeutralClearance {
+    Ok(Some(NeutralContact {
         contact_pairs: contacts.len(),
-        nearest_contact: nearest,
-        farthest_contact: farthest,
-        translation,
+        nearest,
+        farthest,
     }))
 }
 
-/// The default applied to a joint whose bones touch at neutral: the measured clearance and the
-/// derived criterion (mesh unit).
+/// The default applied to a joint whose bones touch at neutral: the measured contact and the
+/// derived settings (mesh unit).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AutoArticulation {
     /// The settings used.
     pub options: AutoOptions,
-    /// The neutral contact and the clearance t₀ the distal bone was moved by.
-    pub clearance: NeutralClearance,
+    /// The neutral contact.
+    pub contact: NeutralContact,
+    /// Triangles of both bones within this distance of the joint centre are left out of the
+    /// collision test: `ignore_factor` × the farthest contact, rounded up to 1e-3.
+    pub ignore_within: f64,
     /// Radius about the joint centre that limits the articular vertices:
     /// `radius_factor` × the nearest contact's distance.
     pub articular_radius: f64,
+    /// Triangles left out: [proximal, distal].
+    pub ignored_triangles: [usize; 2],
 }
 
 impl AutoArticulation {
-    /// Derives the criterion of the module docs from a measured `clearance`.
-    pub fn new(options: AutoOptions, clearance: NeutralClearance) -> AutoArticulation {
-        AutoArticulation {
-            options,
-            clearance,
-            articular_radius: options.radius_factor * clearance.nearest_contact,
-        }
-    }
-
     /// The default in words, with its numbers in millimetres (for a mesh unit of metres).
     pub fn describe(&self) -> String {
-        let c = &self.clearance;
-        let o = &self.options;
+        let c = &self.contact;
         format!(
             "default for bones touching at neutral ({} triangle pairs, {:.1}-{:.1} mm from the joint centre): \
-             child moved by the neutral clearance {:.2} mm [{:.2}, {:.2}, {:.2}] mm (parent joint frame), \
-             then Demuth et al.'s translation search within +-{:.1} mm, articular vertices within {:.1} mm \
-             of the parent bone and {:.1} mm of the joint centre, viable when the mean articular distance \
-             <= 1.07 x its neutral value",
+             the contact zone is taken as articular surface and left out of the collision test \
+             (triangles within {:.0} mm of the joint centre, as ignore_within {}), and Demuth et al.'s \
+             rule keeps the joint articulated (child vertices within {:.1} mm of the parent bone and \
+             {:.1} mm of the joint centre; viable when their mean distance to the parent bone \
+             <= 1.07 x its neutral value); no translation search",
             c.contact_pairs,
-            c.nearest_contact * 1e3,
-            c.farthest_contact * 1e3,
-            c.translation.length() * 1e3,
-            c.translation.x * 1e3,
-            c.translation.y * 1e3,
-            c.translation.z * 1e3,
-            o.box_half_width * 1e3,
-            o.articular_within * 1e3,
+            c.nearest * 1e3,
+            c.farthest * 1e3,
+            self.ignore_within * 1e3,
+            self.ignore_within,
+            self.options.articular_within * 1e3,
             self.articular_radius * 1e3,
         )
     }
+}
+
+/// Prepares `bones` for a map without explicit options (module docs): when they do not touch at
+/// neutral, the plain interpenetration test ([`RomJoint::new`] without a criterion); when they
+/// touch, the contact zone left out of the collision test and Demuth et al.'s articulation rule
+/// on the vertices of its start. Returns the joint and which default was applied. Errors: bad
+/// settings or meshes, and [`RomError::NoDefault`] when the contact zone is not local.
+pub fn prepare_default(
+    bones: &JointBones,
+    auto: AutoOptions,
+) -> Result<(RomJoint, DefaultApplied), RomError> {
+    auto.validate()?;
+    let Some(contact) = neutral_contact(bones)? else {
+        return Ok((RomJoint::new(bones, None)?, DefaultApplied::FreeAtNeutral));
+    };
+    let ignore_within = (auto.ignore_factor * contact.farthest * 1000.0).ceil() / 1000.0;
+    let extent = bones
+        .distal_mesh
+        .vertices
+        .iter()
+        .map(|v| (*v - bones.distal_frame.origin).length())
+        .fold(0.0, f64::max);
+    if ignore_within > auto.max_zone_fraction * extent {
+        return Err(RomError::NoDefault {
+            contact_pairs: contact.contact_pairs,
+            nearest: contact.nearest,
+            farthest: contact.farthest,
+            extent,
+        });
+    }
+    let (mut proximal, mut distal) = (bones.proximal_mesh.clone(), bones.distal_mesh.clone());
+    let ignored_triangles = [
+        drop_within(&mut proximal, &bones.proximal_frame, ignore_within),
+        drop_within(&mut distal, &bones.distal_frame, ignore_within),
+    ];
+    let applied = AutoArticulation {
+        options: auto,
+        contact,
+        ignore_within,
+        articular_radius: auto.radius_factor * contact.nearest,
+        ignored_triangles,
+    };
+    let mut spec = ArticularSpec::demuth(ArticularSelection::NeutralProximity {
+        max_distance: auto.articular_within,
+    });
+    spec.max_radius = Some(applied.articular_radius);
+    spec.proximal_surface = Some(bones.proximal_mesh.clone());
+    let kept = JointBones {
+        proximal_mesh: &proximal,
+        distal_mesh: &distal,
+        ..*bones
+    };
+    let joint = RomJoint::new(&kept, Some(&spec))?;
+    Ok((joint, DefaultApplied::Articulated(applied)))
 }
 
 /// Which default a map made without explicit options used.
@@ -263,8 +249,8 @@ pub enum DefaultApplied {
     /// The bones do not touch at neutral: interpenetration of the whole meshes only, no
     /// articulation criterion (the behaviour before the default existed).
     FreeAtNeutral,
-    /// The bones touch at neutral: clearance, translation search and the derived articular
-    /// criterion of the module docs.
+    /// The bones touch at neutral: the contact zone left out of the collision test and the
+    /// derived articulation rule of the module docs.
     Articulated(AutoArticulation),
 }
 
@@ -277,41 +263,12 @@ impl DefaultApplied {
         }
     }
 
-    /// A short name: "free_at_neutral" or "neutral_clearance_translation_search".
+    /// A short name: "free_at_neutral" or "contact_zone_articular".
     pub fn name(&self) -> &'static str {
         match self {
             DefaultApplied::FreeAtNeutral => "free_at_neutral",
-            DefaultApplied::Articulated(_) => "neutral_clearance_translation_search",
+            DefaultApplied::Articulated(_) => "contact_zone_articular",
         }
     }
 }
 
-/// Prepares `bones` for a map without explicit options (module docs): when they do not touch at
-/// neutral, the plain interpenetration test ([`RomJoint::new`] without a criterion); when they
-/// touch, the distal frame moved by the neutral clearance t₀ (a distal point x then lies at
-/// R·x + t₀ + t), Demuth et al.'s translation search within ±`auto.box_half_width` and the
-/// articular criterion derived from the neutral contact. Returns the joint and which default
-/// was applied. Errors: bad settings or meshes, and [`RomError::NoClearance`].
-pub fn prepare_default(
-    bones: &JointBones,
-    auto: AutoOptions,
-) -> Result<(RomJoint, DefaultApplied), RomError> {
-    auto.validate()?;
-    let Some(clearance) = neutral_clearance(bones, auto.max_clearance)? else {
-        return Ok((RomJoint::new(bones, None)?, DefaultApplied::FreeAtNeutral));
-    };
-    let applied = AutoArticulation::new(auto, clearance);
-    let mut distal_frame = bones.distal_frame;
-    distal_frame.origin -= distal_frame.rotation * clearance.translation;
-    let cleared = JointBones {
-        distal_frame,
-        ..*bones
-    };
-    let mut spec = ArticularSpec::demuth(ArticularSelection::NeutralProximity {
-        max_distance: auto.articular_within,
-    });
-    spec.max_radius = Some(applied.articular_radius);
-    let search = TranslationSearch::new(auto.box_half_width)?;
-    let joint = RomJoint::with_translations(&cleared, &spec, search)?;
-    Ok((joint, DefaultApplied::Articulated(applied)))
-}

@@ -289,11 +289,10 @@ fn joint_bones(
 /// The map a caller gets without explicit options (none of ignore_within, articular,
 /// translations; [`super::auto`]): when the bones of `joint` do not touch at the neutral pose,
 /// the whole meshes' interpenetration test as [`prepare_joint`] with no options; when they
-/// touch, the child is moved by the shortest translation that frees the neutral pose and the
-/// joint is prepared with Demuth et al.'s translation search (±`auto.box_half_width` m) and the
-/// articular criterion derived from the neutral contact. [`PreparedJoint::default`] says which.
-/// Errors name the joint: unreadable meshes, bad frames, and bones that no translation up to
-/// `auto.max_clearance` m separates (with what to set instead).
+/// touch, the neutral contact zone left out of the collision test and Demuth et al.'s
+/// articulation rule on the child's vertices at the start of that zone.
+/// [`PreparedJoint::default`] says which. Errors name the joint: unreadable meshes, bad frames,
+/// and bones that touch over more than half of the child (with what to set instead).
 pub fn prepare_joint_default(
     model: &Model,
     joint: &Joint,
@@ -310,7 +309,10 @@ pub fn prepare_joint_default(
         prepare_default(&bones, auto).map_err(|e| format!("joint '{}': {e}", joint.name))?;
     Ok(PreparedJoint {
         joint: rom_joint,
-        ignored_triangles: [0, 0],
+        ignored_triangles: match applied {
+            DefaultApplied::Articulated(a) => a.ignored_triangles,
+            DefaultApplied::FreeAtNeutral => [0, 0],
+        },
         proximal_frame,
         default: Some(applied),
     })
@@ -348,9 +350,9 @@ pub fn neutral_contacts(prepared: &PreparedJoint) -> Value {
 pub fn no_viable_advice(prepared: &PreparedJoint) -> String {
     if let Some(DefaultApplied::Articulated(a)) = &prepared.default {
         return format!(
-            "the {}, found no viable pose either: set the options yourself, e.g. a larger translation_box (--translation-box) with translations and articular, or ignore_within (e.g. {:.3} m) to leave the touching articular surfaces out",
+            "the {}, found no viable pose either: set the options yourself, e.g. translations: true (--translations) with articular to let the child shift per pose, a larger articular_target (--articular-target) to loosen the articulation rule, or a larger ignore_within than {} m",
             a.describe(),
-            (a.clearance.farthest_contact * 1.05 * 1000.0).ceil() / 1000.0
+            a.ignore_within
         );
     }
     let contacts = neutral_contacts(prepared);

@@ -24,8 +24,8 @@ mod region_tests;
 #[cfg(test)]
 mod tests;
 
-pub use auto::{AutoArticulation, AutoOptions, DefaultApplied, NeutralClearance, neutral_clearance,
-    prepare_default,
+pub use auto::{
+    AutoArticulation, AutoOptions, DefaultApplied, NeutralContact, neutral_contact, prepare_default,
 };
 pub use grid::{AxisRange, GridPose, RomGrid};
 pub use joint_setup::{
@@ -130,21 +130,20 @@ pub enum RomError {
         /// Number of poses swept.
         poses: usize,
     },
-    /// The default articulation cannot free the neutral pose (see [`auto`]).
+    /// The default articulation does not apply: the bones touch too far from the joint centre
+    /// (see [`auto`]).
     #[error(
-        "the bones touch at the neutral pose ({contact_pairs} triangle pairs, {nearest:.4}-{farthest:.4} m from the joint centre) and no translation of the child up to {max_clearance} m frees it, so the default articulation cannot be applied: check the joint frames, or set ignore_within (e.g. {suggest:.3} m) or articular with translations explicitly"
+        "the bones touch at the neutral pose ({contact_pairs} triangle pairs, {nearest:.4}-{farthest:.4} m from the joint centre), over more than half of the child bone (which reaches {extent:.4} m from the centre), so they overlap as wholes rather than at cartilage-free articular surfaces and the default articulation does not apply: check the joint frames and the meshes' placement, or set ignore_within, articular and translations explicitly"
     )]
-    NoClearance {
+    NoDefault {
         /// Triangle pairs touching at neutral.
         contact_pairs: usize,
-        /// Distance of the nearest contact from the joint centre (mesh unit).
+        /// Distance of the nearest contact vertex from the joint centre (mesh unit).
         nearest: f64,
-        /// Distance of the farthest contact from the joint centre (mesh unit).
+        /// Distance of the farthest contact vertex from the joint centre (mesh unit).
         farthest: f64,
-        /// The largest clearance searched (mesh unit).
-        max_clearance: f64,
-        /// A suggested ignore_within: 1.05 × the farthest contact distance (mesh unit).
-        suggest: f64,
+        /// The child bone's farthest vertex from the joint centre (mesh unit).
+        extent: f64,
     },
     /// Manual limits or values are malformed.
     #[error("manual ROM: {reason}")]

@@ -2,8 +2,8 @@
 //! (docs/algorithms.md §D) made while the scene builds, the same engine functions as `paleomech
 //! rom`; `write_ranges: true` sets the joint's coordinate ranges from the viable region connected
 //! to the neutral pose. Without `ignore_within`, `articular` and `translations` the default of
-//! [`crate::rom::auto`] applies (bones touching at neutral: neutral clearance, Demuth et al.'s
-//! translation search and an articular criterion from the neutral contact), and the build
+//! [`crate::rom::auto`] applies (bones touching at neutral: the contact zone left out of the
+//! collision test, Demuth et al.'s articulation rule on the child's vertices there), and the build
 //! report's `roms[…]` entry names it (`default_applied`, `settings`). A map with no viable pose
 //! is an error that says why (where the bones touch at the neutral pose, or that the default
 //! found nothing) and what to set.
