@@ -696,25 +696,52 @@ fn rom_default(joint: &str, step: &str) -> Value {
     serde_json::from_slice(&out.stdout).expect("JSON summary")
 }
 
-/// Without options the touching hip gets the default articulation (neutral clearance, Demuth et
-/// al.'s translation search, articular criterion from the neutral contact): viable poses around
-/// neutral, and the summary names the default. The knee, free at neutral, keeps the plain
-/// interpenetration test.
+/// Without options the touching hip gets the default articulation (the neutral contact zone
+/// left out of the collision test, Demuth et al.'s articulation rule on the femoral head): on the
+/// 10° grid, viable poses connected to the viable neutral pose and tens of degrees of
+/// flexion–extension (measured: 91 of 26,011 viable, connected flexion −120…30°, abduction
+/// −20…40°, long-axis rotation −20…20°), and the summary names the default. The knee, free at
+/// neutral, keeps the plain interpenetration test.
 #[test]
 fn the_default_articulates_the_touching_hip_and_keeps_the_free_knee() {
-    let v = rom_default("R_hip", "45");
+    let v = rom_default("R_hip", "10");
     let d = &v["default_applied"];
-    assert_eq!(d["name"], "neutral_clearance_translation_search", "{d:#}");
-    assert!(d["description"].as_str().unwrap().contains("neutral clearance"));
-    let t = d["neutral_clearance_m"].as_array().expect("clearance");
-    let len = t.iter().map(|x| num(x).powi(2)).sum::<f64>().sqrt();
-    assert!(len > 0.0 && len < 0.02, "{d:#}");
-    assert!(num(&d["neutral_contact_pairs_before_clearance"]) > 0.0);
-    assert!(num(&v["viable"]) > 0.0, "{v:#}");
-    assert_eq!(v["neutral_viable"], true);
-    assert!(num(&v["translations"]["box_half_width_m"]) == 0.003);
+    assert_eq!(d["name"], "contact_zone_articular", "{d:#}");
+    assert!(d["description"].as_str().unwrap().contains("contact zone"));
+    let c = &d["neutral_contact"];
+    assert!(num(&c["triangle_pairs"]) > 0.0, "{d:#}");
+    // the femoral head (radius ≈ 18 mm) starts the zone, the trochanteric crest ends it
+    assert!(
+        (num(&c["nearest_from_centre_m"]) - 0.017).abs() < 0.002,
+        "{d:#}"
+    );
+    assert!(
+        (num(&c["farthest_from_centre_m"]) - 0.064).abs() < 0.002,
+        "{d:#}"
+    );
+    assert_eq!(num(&d["ignore_within_m"]), num(&v["ignore_within_m"]));
+    assert!(num(&v["ignored_triangles"]["child"]) > 0.0);
+    assert!(v["translations"].is_null());
     assert!(num(&v["articular"]["vertices"]) > 0.0);
-    let k = rom_default("knee", "45");
+    assert_eq!(v["neutral_viable"], true);
+    assert!(num(&v["viable"]) > 0.0, "{v:#}");
+    let e = &v["extremes"];
+    let (lo, hi) = (
+        num(&e["flexion"]["connected_min_deg"]),
+        num(&e["flexion"]["connected_max_deg"]),
+    );
+    assert!(
+        lo <= -20.0 && hi >= 20.0 && hi - lo < 360.0,
+        "flexion {lo}..{hi}"
+    );
+    for axis in ["abduction", "rotation"] {
+        let (lo, hi) = (
+            num(&e[axis]["connected_min_deg"]),
+            num(&e[axis]["connected_max_deg"]),
+        );
+        assert!(lo < hi && lo >= -60.0 && hi <= 60.0, "{axis} {lo}..{hi}");
+    }
+    let k = rom_default("knee", "30");
     assert_eq!(k["default_applied"]["name"], "free_at_neutral");
     assert!(k["translations"].is_null() && k["articular"].is_null());
     assert!(num(&k["viable"]) > 0.0);

@@ -92,28 +92,33 @@ fn a_map_with_no_viable_pose_says_what_to_set() {
 }
 
 /// Without options the verb and the command apply the same default (the hip touches at neutral:
-/// neutral clearance, translation search, articular criterion) and make the same map; the build
-/// report names the default.
+/// the contact zone left out of the collision test, Demuth et al.'s articulation rule) and make
+/// the same map; the build report names the default.
 #[test]
 fn the_verb_and_the_command_apply_the_same_default() {
     let scene = load(
         "import_osim(\"model/Rankin2016_Ostrich.osim\");\n\
-         rom(\"R_hip\", #{ step_deg: 45 });\n",
+         rom(\"R_hip\", #{ step_deg: 30 });\n",
     )
     .unwrap();
     let r = &scene.build.roms[0];
     assert!(r.viable > 0, "{r:?}");
-    assert_eq!(
-        r.default_applied.as_deref(),
-        Some("neutral_clearance_translation_search")
-    );
-    assert!(r.settings.contains("neutral clearance"), "{}", r.settings);
+    assert_eq!(r.default_applied.as_deref(), Some("contact_zone_articular"));
+    assert!(r.settings.contains("contact zone"), "{}", r.settings);
     let out = std::env::temp_dir().join(format!(
         "paleomech-scene-rom-default-{}.csv",
         std::process::id()
     ));
     let o = Command::new(env!("CARGO_BIN_EXE_paleomech"))
-        .args(["rom", "scenes/ostrich", "--joint", "R_hip", "--step", "45", "--out"])
+        .args([
+            "rom",
+            "scenes/ostrich",
+            "--joint",
+            "R_hip",
+            "--step",
+            "30",
+            "--out",
+        ])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -122,10 +127,7 @@ fn the_verb_and_the_command_apply_the_same_default() {
     let cli: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(cli["viable"].as_u64().unwrap() as usize, r.viable);
     assert_eq!(cli["poses"].as_u64().unwrap() as usize, r.poses);
-    assert_eq!(
-        cli["default_applied"]["name"],
-        "neutral_clearance_translation_search"
-    );
+    assert_eq!(cli["default_applied"]["name"], "contact_zone_articular");
     for s in cli["suggested_coordinate_ranges"].as_array().unwrap() {
         let (Some(name), Some(range)) = (s["coordinate"].as_str(), s["range_deg"].as_array())
         else {
@@ -138,7 +140,7 @@ fn the_verb_and_the_command_apply_the_same_default() {
     let report = scene.build.report(None);
     assert_eq!(
         report["roms"][0]["default_applied"],
-        "neutral_clearance_translation_search"
+        "contact_zone_articular"
     );
     let _ = std::fs::remove_file(&out);
     let _ = std::fs::remove_file(out.with_file_name("rom_R_hip.json"));

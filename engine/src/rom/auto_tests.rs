@@ -105,8 +105,14 @@ fn default_articulates_a_rod_standing_into_a_plate_as_in_closed_form() {
     let b = bones(&plate, &rod);
     let c = neutral_contact(&b).unwrap().expect("the rod touches");
     assert!(c.contact_pairs > 0);
-    assert!((c.nearest - (p * p + 2.0 * W * W).sqrt()).abs() < 1e-15, "{c:?}");
-    assert!((c.farthest - (S * S + 2.0 * W * W).sqrt()).abs() < 1e-15, "{c:?}");
+    assert!(
+        (c.nearest - (p * p + 2.0 * W * W).sqrt()).abs() < 1e-15,
+        "{c:?}"
+    );
+    assert!(
+        (c.farthest - (S * S + 2.0 * W * W).sqrt()).abs() < 1e-15,
+        "{c:?}"
+    );
 
     let (joint, applied) = prepare_default(&b, AutoOptions::default()).unwrap();
     let DefaultApplied::Articulated(a) = applied else {
@@ -120,12 +126,20 @@ fn default_articulates_a_rod_standing_into_a_plate_as_in_closed_form() {
     let crit = joint.articular().expect("criterion");
     assert_eq!(crit.vertices.len(), 4);
     assert!(crit.vertices.iter().all(|v| v.x == -p));
-    assert!((crit.neutral_mean - p).abs() < 1e-9, "{}", crit.neutral_mean);
+    assert!(
+        (crit.neutral_mean - p).abs() < 1e-9,
+        "{}",
+        crit.neutral_mean
+    );
     assert!(joint.translation_search().is_none());
     assert!(applied.describe().contains("contact zone"));
     assert_eq!(applied.name(), "contact_zone_articular");
 
-    let map = map_rom(&joint, &RomGrid::with_step(30.0).unwrap(), MapOptions::default());
+    let map = map_rom(
+        &joint,
+        &RomGrid::with_step(30.0).unwrap(),
+        MapOptions::default(),
+    );
     assert_eq!(map.summary.poses, 13 * 7 * 13);
     assert_eq!(map.summary.viable, 13, "{:?}", map.summary);
     for pose in map.viable_poses() {

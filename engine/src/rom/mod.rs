@@ -30,8 +30,7 @@ pub use auto::{
 pub use grid::{AxisRange, GridPose, RomGrid};
 pub use joint_setup::{
     ArticularOptions, JcsMapping, PreparedJoint, SuggestedRange, apply_ranges, neutral_contacts,
-    no_viable_advice,
-    prepare_joint, prepare_joint_default, prepare_joint_with, suggested_ranges,
+    no_viable_advice, prepare_joint, prepare_joint_default, prepare_joint_with, suggested_ranges,
 };
 pub use manual::{CoordinateLimit, RomViolation, check_limits, limits_from_model};
 pub use map::{
