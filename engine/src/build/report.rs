@@ -74,7 +74,7 @@ pub struct RomRecord {
     /// The map's settings, in words.
     pub settings: String,
     /// The default applied when no option was given ("free_at_neutral" or
-    /// "neutral_clearance_translation_search"; see `rom::auto`), else `None`.
+    /// "contact_zone_articular"; see `rom::auto`), else `None`.
     pub default_applied: Option<String>,
 }
 
