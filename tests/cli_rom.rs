@@ -144,10 +144,14 @@ fn ostrich_knee_map_has_viable_and_blocked_poses_beside_the_model_ranges() {
 #[test]
 fn ostrich_hip_map_needs_the_articular_surfaces_left_out() {
     // The hip meshes overlap at the articular surfaces (femoral head radius ≈ 18 mm, acetabular
-    // bone from 16 mm): with every triangle tested, no pose is viable.
-    let (all, rows) = rom("R_hip", &[]);
+    // bone from 16 mm): with every triangle tested (an explicit --ignore-within 0, so no
+    // default), no pose is viable, and the summary says what to set.
+    let (all, rows) = rom("R_hip", &["--ignore-within", "0"]);
     assert_eq!(num(&all["viable"]), 0.0);
     assert!(rows.iter().all(|r| r[3] == 0.0));
+    assert!(all["default_applied"].is_null());
+    let advice = all["no_viable_advice"].as_str().expect("advice");
+    assert!(advice.contains("ignore_within"), "{advice}");
     assert!(all["extremes"]["flexion"]["viable_min_deg"].is_null());
     assert_eq!(all["extremes"]["flexion"]["coordinate"], "R_hip_extension");
     // Without the triangles within 30 mm of the joint centre some poses are viable.
@@ -667,4 +671,78 @@ fn knee_connected_region_is_reported_and_drives_the_suggested_ranges() {
     assert!(
         (num(&w["range_deg"][1]) - num(&v["extremes"]["flexion"]["viable_max_deg"])).abs() < 1e-9
     );
+}
+
+/// Runs `rom` on the ostrich with `--step STEP` and no other option; returns the JSON summary.
+fn rom_default(joint: &str, step: &str) -> Value {
+    let csv = temp_csv(&format!("default_{joint}_{step}.csv"));
+    let csv_s = csv.to_string_lossy().into_owned();
+    let args = [
+        "rom",
+        "scenes/ostrich",
+        "--joint",
+        joint,
+        "--step",
+        step,
+        "--out",
+        &csv_s,
+    ];
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON summary")
+}
+
+/// Without options the touching hip gets the default articulation (the neutral contact zone
+/// left out of the collision test, Demuth et al.'s articulation rule on the femoral head): on the
+/// 10° grid, viable poses connected to the viable neutral pose and tens of degrees of
+/// flexion–extension (measured: 91 of 26,011 viable, connected flexion −120…30°, abduction
+/// −20…40°, long-axis rotation −20…20°), and the summary names the default. The knee, free at
+/// neutral, keeps the plain interpenetration test.
+#[test]
+fn the_default_articulates_the_touching_hip_and_keeps_the_free_knee() {
+    let v = rom_default("R_hip", "10");
+    let d = &v["default_applied"];
+    assert_eq!(d["name"], "contact_zone_articular", "{d:#}");
+    assert!(d["description"].as_str().unwrap().contains("contact zone"));
+    let c = &d["neutral_contact"];
+    assert!(num(&c["triangle_pairs"]) > 0.0, "{d:#}");
+    // the femoral head (radius ≈ 18 mm) starts the zone, the trochanteric crest ends it
+    assert!(
+        (num(&c["nearest_from_centre_m"]) - 0.017).abs() < 0.002,
+        "{d:#}"
+    );
+    assert!(
+        (num(&c["farthest_from_centre_m"]) - 0.064).abs() < 0.002,
+        "{d:#}"
+    );
+    assert_eq!(num(&d["ignore_within_m"]), num(&v["ignore_within_m"]));
+    assert!(num(&v["ignored_triangles"]["child"]) > 0.0);
+    assert!(v["translations"].is_null());
+    assert!(num(&v["articular"]["vertices"]) > 0.0);
+    assert_eq!(v["neutral_viable"], true);
+    assert!(num(&v["viable"]) > 0.0, "{v:#}");
+    let e = &v["extremes"];
+    let (lo, hi) = (
+        num(&e["flexion"]["connected_min_deg"]),
+        num(&e["flexion"]["connected_max_deg"]),
+    );
+    assert!(
+        lo <= -20.0 && hi >= 20.0 && hi - lo < 360.0,
+        "flexion {lo}..{hi}"
+    );
+    for axis in ["abduction", "rotation"] {
+        let (lo, hi) = (
+            num(&e[axis]["connected_min_deg"]),
+            num(&e[axis]["connected_max_deg"]),
+        );
+        assert!(lo < hi && lo >= -60.0 && hi <= 60.0, "{axis} {lo}..{hi}");
+    }
+    let k = rom_default("knee", "30");
+    assert_eq!(k["default_applied"]["name"], "free_at_neutral");
+    assert!(k["translations"].is_null() && k["articular"].is_null());
+    assert!(num(&k["viable"]) > 0.0);
 }

@@ -8,6 +8,7 @@
 //! Angles: degrees in grids, maps and CSV output; radians in rotation matrices and coordinate
 //! ranges. Lengths: the unit of the meshes (metres for OpenSim geometry).
 
+pub mod auto;
 pub mod collide;
 pub mod grid;
 pub mod joint_setup;
@@ -17,14 +18,19 @@ pub mod translation;
 pub mod viability;
 
 #[cfg(test)]
+mod auto_tests;
+#[cfg(test)]
 mod region_tests;
 #[cfg(test)]
 mod tests;
 
+pub use auto::{
+    AutoArticulation, AutoOptions, DefaultApplied, NeutralContact, neutral_contact, prepare_default,
+};
 pub use grid::{AxisRange, GridPose, RomGrid};
 pub use joint_setup::{
     ArticularOptions, JcsMapping, PreparedJoint, SuggestedRange, apply_ranges, neutral_contacts,
-    prepare_joint, prepare_joint_with, suggested_ranges,
+    no_viable_advice, prepare_joint, prepare_joint_default, prepare_joint_with, suggested_ranges,
 };
 pub use manual::{CoordinateLimit, RomViolation, check_limits, limits_from_model};
 pub use map::{
@@ -122,6 +128,21 @@ pub enum RomError {
     NoViablePose {
         /// Number of poses swept.
         poses: usize,
+    },
+    /// The default articulation does not apply: the bones touch too far from the joint centre
+    /// (see [`auto`]).
+    #[error(
+        "the bones touch at the neutral pose ({contact_pairs} triangle pairs, {nearest:.4}-{farthest:.4} m from the joint centre), over more than half of the child bone (which reaches {extent:.4} m from the centre), so they overlap as wholes rather than at cartilage-free articular surfaces and the default articulation does not apply: check the joint frames and the meshes' placement, or set ignore_within, articular and translations explicitly"
+    )]
+    NoDefault {
+        /// Triangle pairs touching at neutral.
+        contact_pairs: usize,
+        /// Distance of the nearest contact vertex from the joint centre (mesh unit).
+        nearest: f64,
+        /// Distance of the farthest contact vertex from the joint centre (mesh unit).
+        farthest: f64,
+        /// The child bone's farthest vertex from the joint centre (mesh unit).
+        extent: f64,
     },
     /// Manual limits or values are malformed.
     #[error("manual ROM: {reason}")]
