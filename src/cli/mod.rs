@@ -2,6 +2,7 @@
 
 mod continuity;
 mod export_osim;
+mod figures;
 pub mod fit;
 mod inspect;
 pub mod mass;
@@ -10,7 +11,6 @@ mod moment_arms;
 mod motion;
 mod output;
 mod playback;
-mod posture_svg;
 mod record;
 mod replay;
 pub mod rom;
@@ -67,6 +67,10 @@ pub enum Command {
         /// Stream to a running Rerun viewer at HOST:PORT instead of a file.
         #[arg(long, value_name = "HOST:PORT")]
         connect: Option<String>,
+        /// The strength variant whose activations postures.svg shows (default: the one with the
+        /// highest λ* in the first posture).
+        #[arg(long, value_name = "NAME")]
+        figure_variant: Option<String>,
     },
     /// Print a model: bodies, joints, coordinates with ranges, masses, wrap surfaces, muscles.
     Inspect {
@@ -110,6 +114,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             no_recording,
             spawn,
             connect,
+            figure_variant,
         } => run::run(
             scene,
             out,
@@ -118,6 +123,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 spawn,
                 connect,
             },
+            figure_variant,
         ),
         Command::Inspect { model } => inspect::inspect(&model),
         Command::Fit(args) => fit::fit(&args),

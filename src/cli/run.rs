@@ -3,15 +3,14 @@
 use std::path::{Path, PathBuf};
 
 use paleomech_engine::ecs::Sim;
+use paleomech_engine::optimize::study::{StudyResults, StudySpec};
 use paleomech_engine::scene::Scene;
 
 use paleomech_engine::ecs::run_study_in;
 
 use paleomech_rerun::RecordingSink;
 
-use super::{
-    CliError, load_model_source, posture_svg, record, replay, study_output, write_atomically,
-};
+use super::{CliError, figures, load_model_source, record, replay, study_output, write_atomically};
 
 /// Folder of the default study.
 pub const DEFAULT_SCENE: &str = "scenes/coelophysis";
@@ -27,6 +26,7 @@ pub fn run(
     scene: Option<PathBuf>,
     out: Option<PathBuf>,
     flags: RecordFlags,
+    figure_variant: Option<String>,
 ) -> Result<(), CliError> {
     let path = match scene {
         Some(p) => p,
@@ -44,6 +44,15 @@ pub fn run(
     // A scene folder, a .rhai file or an OpenSim .osim model (which has no study: run writes its
     // resolved model, default pose and recording).
     let scene = load_model_source(&path)?.scene;
+    if let (Some(v), Some(spec)) = (&figure_variant, &scene.study)
+        && !spec.variants.iter().any(|s| &s.name == v)
+    {
+        let known: Vec<&str> = spec.variants.iter().map(|s| s.name.as_str()).collect();
+        return Err(CliError::user(format!(
+            "--figure-variant {v}: no such strength variant (the scene has {})",
+            known.join(", ")
+        )));
+    }
     let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene)));
     let recorder = record::open(RecordingSink::from_flags(
         flags.no_recording,
@@ -108,18 +117,8 @@ pub fn run(
             "activations.csv",
             study_output::activations_csv(&results).as_bytes(),
         )?;
-        let title = format!(
-            "{}: maximal vertical GRF per posture and strength variant",
-            scene.name
-        );
-        write(
-            "max_load.svg",
-            study_output::bar_chart_svg(&results, &title).as_bytes(),
-        )?;
-        match posture_svg::postures_svg(&scene.model, spec, &results) {
-            Ok(svg) => write("postures.svg", svg.as_bytes())?,
-            Err(e) => eprintln!("warning: postures.svg not drawn: {e}"),
-        }
+        let figure_names =
+            write_figures(&scene, spec, &results, figure_variant.as_deref(), &write)?;
         if let Some(csv) = study_output::excursions_csv(&results) {
             write("excursions.csv", csv.as_bytes())?;
         }
@@ -128,8 +127,13 @@ pub fn run(
             println!("{line} (excursions.csv)");
         }
         println!(
-            "wrote {0}/results.json, {0}/max_load.csv, {0}/activations.csv, {0}/max_load.svg and {0}/postures.svg",
-            out.display()
+            "wrote {0}/results.json, {0}/max_load.csv, {0}/activations.csv and {1}",
+            out.display(),
+            figure_names
+                .iter()
+                .map(|f| format!("{}/{f}", out.display()))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         if let (Some(v), Some(r)) = (validation.as_mut(), scene.build.reference.as_ref()) {
             let original =
@@ -168,6 +172,60 @@ pub fn run(
         );
     }
     Ok(())
+}
+
+/// Writes the study's figures (`max_load.svg`, `postures.svg` and, when the scene has
+/// `data/paper_values.csv`, `validation.svg`); returns the names written.
+fn write_figures(
+    scene: &Scene,
+    spec: &StudySpec,
+    results: &StudyResults,
+    figure_variant: Option<&str>,
+    write: &dyn Fn(&str, &[u8]) -> Result<(), CliError>,
+) -> Result<Vec<&'static str>, CliError> {
+    let paper_path = scene.dir.join("data/paper_values.csv");
+    let paper = match std::fs::read_to_string(&paper_path) {
+        Ok(text) => figures::paper_values::parse(&text)
+            .map_err(|e| CliError::user(format!("{}: {e}", paper_path.display())))?,
+        Err(_) => Vec::new(),
+    };
+    let mut names = Vec::new();
+    let title = format!(
+        "{}: maximal vertical GRF per posture and strength variant",
+        scene.name
+    );
+    write(
+        "max_load.svg",
+        figures::max_load::max_load_svg(results, &paper, &title).as_bytes(),
+    )?;
+    names.push("max_load.svg");
+    let chosen = match figure_variant {
+        Some(v) => Some((v.to_string(), "chosen with --figure-variant".to_string())),
+        None => figures::postures::default_figure_variant(results),
+    };
+    if let Some((variant, why)) = chosen {
+        let title = format!("{}: the solved postures at λ*", scene.name);
+        match figures::postures::posture_panels(&scene.model, spec, results, &variant) {
+            Ok(panels) => {
+                let svg = figures::postures::postures_svg(&panels, &variant, &why, &title);
+                write("postures.svg", svg.as_bytes())?;
+                names.push("postures.svg");
+            }
+            Err(e) => eprintln!("warning: postures.svg not drawn: {e}"),
+        }
+    }
+    if !paper.is_empty() {
+        let title = format!(
+            "{}: λ* and extensor activations beside Bishop et al. (2021)",
+            scene.name
+        );
+        write(
+            "validation.svg",
+            figures::validation::validation_svg(results, &paper, &title).as_bytes(),
+        )?;
+        names.push("validation.svg");
+    }
+    Ok(names)
 }
 
 /// The output folder name of a scene: its folder name.
