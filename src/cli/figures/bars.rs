@@ -37,7 +37,8 @@ pub(crate) struct Group {
     pub bars: Vec<Bar>,
 }
 
-/// Draws gridlines every `step`, the y label, the bars and their labels; returns each bar's
+/// Draws gridlines every `step`, the y label, the bars and their labels (on bars at least 24 px
+/// wide); returns each bar's
 /// (centre x, width) in px, per group.
 pub(crate) fn grouped_bars(
     s: &mut String,
@@ -109,7 +110,9 @@ pub(crate) fn grouped_bars(
                     base
                 }
             };
-            for (k, (text, italic)) in b.labels.iter().enumerate() {
+            // Labels only where they fit (the tooltip keeps the value).
+            let labels = if bar_w >= 24.0 { &b.labels[..] } else { &[] };
+            for (k, (text, italic)) in labels.iter().enumerate() {
                 let style = if *italic {
                     r##" font-style="italic" fill="#555""##
                 } else {
