@@ -174,6 +174,9 @@ pub fn run(
     Ok(())
 }
 
+/// Writes one output file (name in the output folder, bytes).
+type WriteFile<'a> = &'a dyn Fn(&str, &[u8]) -> Result<(), CliError>;
+
 /// Writes the study's figures (`max_load.svg`, `postures.svg` and, when the scene has
 /// `data/paper_values.csv`, `validation.svg`); returns the names written.
 fn write_figures(
@@ -181,7 +184,7 @@ fn write_figures(
     spec: &StudySpec,
     results: &StudyResults,
     figure_variant: Option<&str>,
-    write: &dyn Fn(&str, &[u8]) -> Result<(), CliError>,
+    write: WriteFile<'_>,
 ) -> Result<Vec<&'static str>, CliError> {
     let paper_path = scene.dir.join("data/paper_values.csv");
     let paper = match std::fs::read_to_string(&paper_path) {
