@@ -119,6 +119,8 @@ fn ostrich_study_writes_consistent_results() {
         "max_load.csv",
         "activations.csv",
         "max_load.svg",
+        "postures.svg",
+        "validation.svg",
         "model.json",
     ] {
         assert!(out.join(f).is_file(), "{f}");
