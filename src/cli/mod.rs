@@ -2,6 +2,7 @@
 
 mod continuity;
 mod export_osim;
+mod figures;
 pub mod fit;
 mod inspect;
 pub mod mass;
@@ -10,7 +11,6 @@ mod moment_arms;
 mod motion;
 mod output;
 mod playback;
-mod posture_svg;
 mod record;
 mod replay;
 pub mod rom;
@@ -69,6 +69,10 @@ pub enum Command {
         /// Stream to a running Rerun viewer at HOST:PORT instead of a file.
         #[arg(long, value_name = "HOST:PORT")]
         connect: Option<String>,
+        /// The strength variant whose activations postures.svg shows (default: the one with the
+        /// highest λ* in the first posture).
+        #[arg(long, value_name = "NAME")]
+        figure_variant: Option<String>,
     },
     /// Print a model: bodies, joints, coordinates with ranges, masses, wrap surfaces, muscles.
     Inspect {
@@ -116,6 +120,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             no_recording,
             spawn,
             connect,
+            figure_variant,
         } => run::run(
             scene,
             out,
@@ -124,6 +129,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 spawn,
                 connect,
             },
+            figure_variant,
         ),
         Command::Inspect { model } => inspect::inspect(&model),
         Command::Fit(args) => fit::fit(&args),
