@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use paleomech_engine::optimize::study::{StudySpec, run_study};
+use paleomech_engine::optimize::study::{FmaxSource, StudySpec, run_study};
 use paleomech_engine::scene::param_api::ParamSpec;
 use paleomech_engine::scene::{SceneIo, load_scene_with_params};
 use paleomech_engine::sweep::run::{
@@ -267,7 +267,9 @@ fn setup(a: &SweepRunArgs) -> Result<Setup, CliError> {
     })
 }
 
-/// The study of `spec` restricted to the postures and variants `combinations` name.
+/// The study of `spec` restricted to the postures and variants `combinations` name, without the
+/// excursion report (a sweep records λ* and its companions only) unless a strength variant
+/// computed from the excursions needs it.
 fn restricted(spec: &StudySpec, combinations: &[String]) -> StudySpec {
     let mut s = spec.clone();
     let (p, v): (Vec<&str>, Vec<&str>) = combinations
@@ -276,6 +278,13 @@ fn restricted(spec: &StudySpec, combinations: &[String]) -> StudySpec {
         .unzip();
     s.postures.retain(|x| p.contains(&x.name.as_str()));
     s.variants.retain(|x| v.contains(&x.name.as_str()));
+    if !s
+        .variants
+        .iter()
+        .any(|x| matches!(x.fmax, FmaxSource::SellersOnModel(_)))
+    {
+        s.excursion = None;
+    }
     s
 }
 
