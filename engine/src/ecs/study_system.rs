@@ -75,6 +75,9 @@ pub struct StudyPosture {
 pub struct StudyOutcome {
     /// The combination's results and its static problem.
     pub result: Option<Result<(Combination, StaticProblem), StudyError>>,
+    /// The posture as the stages prepared it for the static optimisation (moment arms and
+    /// loads), kept for [`prepare_postures`].
+    pub prepared: Option<PreparedPosture>,
 }
 
 /// `MechanicsSystems::Kinematics`, before forward kinematics: prescribes the cursor's posture,
@@ -199,6 +202,7 @@ pub fn max_load_system(
             .collect(),
         tau_fixed: rows.iter().map(|&k| loads.fixed[k]).collect(),
     };
+    outcome.prepared = Some(prepared.clone());
     let result = solve_combination(
         model,
         &run.spec,
@@ -258,6 +262,37 @@ pub fn max_load_system(
 pub fn run_study(model: &Model, spec: &StudySpec) -> Result<StudyResults, StudyError> {
     let mut sim = study_sim(model)?;
     run_study_in(&mut sim, spec, None)
+}
+
+/// Every posture of `spec` as the schedule prepares it for the static optimisation (one tick per
+/// posture, with the first strength variant): its solved coordinates, moment arms and loads.
+/// [`crate::optimize::study::solve_prepared`] solves any strength variant on them without
+/// ticking again, for sweeps whose samples change only strengths.
+pub fn prepare_postures(
+    model: &Model,
+    spec: &StudySpec,
+) -> Result<Vec<PreparedPosture>, StudyError> {
+    if spec.variants.is_empty() {
+        return Err(StudyError::Spec("the study has no strength variant".into()));
+    }
+    let mut sim = study_sim(model)?;
+    begin(&mut sim, spec, None)?;
+    let out = (|| {
+        let mut v = Vec::with_capacity(spec.postures.len());
+        for p in 0..spec.postures.len() {
+            tick_combination(&mut sim, p, 0)?;
+            let prepared = sim
+                .world
+                .resource_mut::<StudyOutcome>()
+                .prepared
+                .take()
+                .ok_or_else(|| StudyError::Spec(format!("posture {p} was not prepared")))?;
+            v.push(prepared);
+        }
+        Ok(v)
+    })();
+    end(&mut sim);
+    out
 }
 
 /// The static problem of one combination (posture and variant indices into `spec`) and its

@@ -96,6 +96,10 @@ pub struct StudySpec {
     pub mtp_coordinate: Option<String>,
     /// MTU excursions to report with the study (None = not computed).
     pub excursion: Option<ExcursionSpec>,
+    /// Run the paper's bisection of static optimisations beside the LP as a cross-check
+    /// (`bisection_grf_bw`); true for `run`, false in sweeps, where it would cost about 17 QPs
+    /// per combination and sample.
+    pub bisection_cross_check: bool,
 }
 
 /// What made a study fail before any combination could be solved.
@@ -277,7 +281,46 @@ pub struct PreparedPosture {
 /// simulation; `combination_problem(model, spec, posture, variant)` returns one combination's
 /// static problem and solved coordinates (rad or m, model order), for comparisons with other
 /// tools (e.g. OpenSim's StaticOptimization at a sub-maximal load).
-pub use crate::ecs::study_system::{combination_problem, run_study};
+pub use crate::ecs::study_system::{combination_problem, prepare_postures, run_study};
+
+/// The study of `spec` on postures already prepared by the schedule ([`prepare_postures`] of the
+/// same model and postures): every posture × variant by [`solve_combination`], the same function
+/// the static-optimisation stage calls, so the results equal [`run_study`]'s bit for bit when the
+/// geometry is unchanged (tested). For sweeps whose samples change only strengths.
+pub fn solve_prepared(
+    model: &Model,
+    spec: &StudySpec,
+    prepared: &[PreparedPosture],
+) -> Result<StudyResults, StudyError> {
+    if prepared.len() != spec.postures.len() {
+        return Err(StudyError::Spec(format!(
+            "{} prepared postures for {} postures",
+            prepared.len(),
+            spec.postures.len()
+        )));
+    }
+    let tree =
+        crate::model::validate::build_tree(model).map_err(|e| StudyError::Spec(e.to_string()))?;
+    let context = StudyContext::new(model, spec, &tree)?;
+    let (spec, estimates) = resolve_strength(model, spec)?;
+    let birds = BirdsModel::bundled().map_err(|e| StudyError::Spec(e.to_string()))?;
+    let mut combinations = Vec::new();
+    for (posture, p) in spec.postures.iter().zip(prepared) {
+        for variant in &spec.variants {
+            let (c, _) = solve_combination(
+                model,
+                &spec,
+                p,
+                posture,
+                variant,
+                context.body_weight,
+                &birds,
+            )?;
+            combinations.push(c);
+        }
+    }
+    study_results(model, &spec, combinations, estimates)
+}
 
 /// What every posture of a study shares: the contact body, the problem's coordinates and the
 /// body weight. Building it checks that the spec fits the model.
@@ -649,9 +692,11 @@ pub fn solve_combination(
     };
     let lambda = result.load_factor;
     c.max_vertical_grf_bw = Some(lambda);
-    c.bisection_grf_bw = max_load_bisection(&problem, BISECTION_TOLERANCE)
-        .ok()
-        .map(|b| b.load_factor);
+    if spec.bisection_cross_check {
+        c.bisection_grf_bw = max_load_bisection(&problem, BISECTION_TOLERANCE)
+            .ok()
+            .map(|b| b.load_factor);
+    }
     c.below_one_bw = lambda < 1.0;
     let weak = &problem.coordinates[result.weak_link];
     c.weak_link_coordinate = Some(weak.clone());
@@ -745,6 +790,18 @@ mod tests {
 
     /// The one-joint study with a closed-form λ* (its derivation is in the scene's header).
     const ONE_JOINT: &str = include_str!("../../../scenes/examples/one_joint/scene.rhai");
+
+    #[test]
+    fn prepared_postures_give_the_schedule_results_bit_for_bit() {
+        let scene =
+            load_scene_source(Path::new("one_joint.rhai"), Path::new("/none"), ONE_JOINT).unwrap();
+        let spec = scene.study.as_ref().unwrap();
+        let prepared = prepare_postures(&scene.model, spec).unwrap();
+        let fast = solve_prepared(&scene.model, spec, &prepared).unwrap();
+        let full = run_study(&scene.model, spec).unwrap();
+        assert_eq!(fast, full);
+        assert!(solve_prepared(&scene.model, spec, &[]).is_err());
+    }
 
     #[test]
     fn one_joint_study_matches_the_closed_form() {

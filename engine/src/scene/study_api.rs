@@ -328,6 +328,7 @@ fn parse_study(opts: Map, b: &SceneBuilder) -> Result<StudySpec, String> {
         extensor_muscles,
         mtp_coordinate: mtp,
         excursion: d.excursion.clone(),
+        bisection_cross_check: true,
     })
 }
 
