@@ -8,14 +8,12 @@ use std::rc::Rc;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use paleomech_engine::optimize::study::{
-    FmaxSource, PreparedPosture, StudySpec, prepare_postures, run_study, solve_prepared,
-};
 use paleomech_engine::scene::param_api::ParamSpec;
 use paleomech_engine::scene::{SceneIo, load_scene_with_params};
 use paleomech_engine::sweep::run::{
     SampleOutcome, run_rows, scene_hash, shard_rows, summarise_sweep,
 };
+use paleomech_engine::sweep::evaluate::SampleEvaluator;
 use paleomech_engine::sweep::table::{read_samples, write_samples};
 use paleomech_engine::sweep::{Design, Plan};
 use serde_json::{Value, json};
@@ -269,57 +267,11 @@ fn setup(a: &SweepRunArgs) -> Result<Setup, CliError> {
     })
 }
 
-/// The study of `spec` restricted to the postures and variants `combinations` name, without the
-/// bisection cross-check of λ* (the LP is exact; `run` keeps the check) and without the excursion
-/// report (a sweep records λ* and its companions only) unless a strength variant
-/// computed from the excursions needs it.
-fn restricted(spec: &StudySpec, combinations: &[String]) -> StudySpec {
-    let mut s = spec.clone();
-    let (p, v): (Vec<&str>, Vec<&str>) = combinations
-        .iter()
-        .filter_map(|c| c.split_once('/'))
-        .unzip();
-    s.postures.retain(|x| p.contains(&x.name.as_str()));
-    s.variants.retain(|x| v.contains(&x.name.as_str()));
-    s.bisection_cross_check = false;
-    if !s
-        .variants
-        .iter()
-        .any(|x| matches!(x.fmax, FmaxSource::SellersOnModel(_)))
-    {
-        s.excursion = None;
-    }
-    s
-}
-
-/// The nominal scene's geometry and its prepared postures: a sample whose model and study equal
-/// the nominal ones except for the strength variants reuses them (no paths or moment arms are
-/// recomputed; `solve_prepared` gives the same bits as the full study).
-struct Nominal {
-    model: paleomech_engine::model::Model,
-    spec: StudySpec,
-    prepared: Vec<PreparedPosture>,
-}
-
-fn without_variants(spec: &StudySpec) -> StudySpec {
-    let mut s = spec.clone();
-    s.variants.clear();
-    s
-}
-
-fn nominal(s: &Setup) -> Option<Nominal> {
-    let scene = load_scene(&s.scene_path).ok()?;
-    let spec = restricted(scene.study.as_ref()?, &s.combinations);
-    let prepared = prepare_postures(&scene.model, &spec).ok()?;
-    Some(Nominal {
-        model: scene.model,
-        spec: without_variants(&spec),
-        prepared,
-    })
-}
-
 fn evaluate_rows(s: &Setup, rows: std::ops::Range<usize>) -> Vec<SampleOutcome> {
-    let cache = nominal(s);
+    let evaluator = load_scene(&s.scene_path).ok().and_then(|scene| {
+        let spec = scene.study.as_ref()?;
+        Some(SampleEvaluator::new(&scene.model, spec, &s.combinations))
+    });
     let bar = ProgressBar::new(rows.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} samples, {per_sec}, ETA {eta}")
@@ -329,15 +281,11 @@ fn evaluate_rows(s: &Setup, rows: std::ops::Range<usize>) -> Vec<SampleOutcome> 
         let io: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
         let scene = load_scene_with_params(&s.scene_path, Some(io), overrides)
             .map_err(|e| e.to_string())?;
-        let spec = restricted(
-            scene.study.as_ref().ok_or("the scene lost its study")?,
-            &s.combinations,
-        );
-        let r = match &cache {
-            Some(n) if n.model == scene.model && n.spec == without_variants(&spec) => {
-                solve_prepared(&scene.model, &spec, &n.prepared)
-            }
-            _ => run_study(&scene.model, &spec),
+        let spec = scene.study.as_ref().ok_or("the scene lost its study")?;
+        let r = match &evaluator {
+            Some(e) => e.evaluate(&scene.model, spec),
+            None => SampleEvaluator::new(&scene.model, spec, &s.combinations)
+                .evaluate(&scene.model, spec),
         };
         bar.inc(1);
         r.map_err(|e| e.to_string())

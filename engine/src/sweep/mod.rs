@@ -6,6 +6,7 @@
 
 pub mod design;
 pub mod distribution;
+pub mod evaluate;
 pub mod random;
 pub mod run;
 pub mod sobol;
