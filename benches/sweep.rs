@@ -26,7 +26,11 @@ fn sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep");
     g.sample_size(20);
     for (name, param, value) in [
-        ("coelophysis_sample_fmax_only", "hip_abductor_strength_scale", 1.7),
+        (
+            "coelophysis_sample_fmax_only",
+            "hip_abductor_strength_scale",
+            1.7,
+        ),
         ("coelophysis_sample_geometry", "metatarsus_to_femur", 0.74),
     ] {
         let overrides = BTreeMap::from([(param.to_string(), value)]);

@@ -233,7 +233,7 @@ fn coelophysis_rows(r: &Value) -> Vec<Row> {
             location: "Coelophysis Results",
             paper: "Û = 2.27–4.23".into(),
             ours: format!("Û ≤ {u_max:.2} (provisional: speed_verified false)"),
-            ok: u_max >= 2.27 && u_max <= 4.23,
+            ok: (2.27..=4.23).contains(&u_max),
             reason: "λ* is lower (above) and the BIRDS coefficients are an unverified secondary transcription",
         },
     ]

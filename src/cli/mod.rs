@@ -108,7 +108,7 @@ pub enum Command {
     /// Monte Carlo, Latin-hypercube, Sobol or grid sweep of the maximal load over the scene's
     /// `param`s (samples.csv, summary.json, plots); `sweep merge DIR` joins shards, `sweep slurm`
     /// writes and submits a Slurm job array.
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
 }
 
 /// Runs one parsed command.

@@ -10,10 +10,10 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use paleomech_engine::scene::param_api::ParamSpec;
 use paleomech_engine::scene::{SceneIo, load_scene_with_params};
+use paleomech_engine::sweep::evaluate::SampleEvaluator;
 use paleomech_engine::sweep::run::{
     SampleOutcome, run_rows, scene_hash, shard_rows, summarise_sweep,
 };
-use paleomech_engine::sweep::evaluate::SampleEvaluator;
 use paleomech_engine::sweep::table::{read_samples, write_samples};
 use paleomech_engine::sweep::{Design, Plan};
 use serde_json::{Value, json};
@@ -44,7 +44,7 @@ pub enum SweepAction {
     },
     /// Write a Slurm job array (one shard per task) and a merge job depending on it; submit
     /// both with --submit.
-    Slurm(SlurmArgs),
+    Slurm(Box<SlurmArgs>),
 }
 
 /// What a sweep runs.
@@ -149,7 +149,7 @@ fn parse_grid(
             [lo, hi, n] => {
                 p.lo = num(lo)?;
                 p.hi = num(hi)?;
-                if !(p.lo < p.hi) {
+                if p.lo.partial_cmp(&p.hi) != Some(std::cmp::Ordering::Less) {
                     return Err(CliError::user(format!("--grid {e}: needs lo < hi")));
                 }
                 n

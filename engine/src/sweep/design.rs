@@ -193,7 +193,7 @@ mod tests {
     fn latin_hypercube_puts_one_point_in_every_stratum() {
         let p = Plan::new(Design::LatinHypercube, 3, 50, 9).unwrap();
         for j in 0..3 {
-            let mut seen = vec![false; 50];
+            let mut seen = [false; 50];
             for r in 0..50 {
                 let u = p.point(r)[j];
                 seen[(u * 50.0) as usize] = true;
