@@ -286,3 +286,36 @@ pub(crate) fn trim_number(v: f64) -> String {
     let s = format!("{v:.2}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
+
+/// The variant colour legend (one swatch per name of `variants`, from x = `x0` on the baseline
+/// `legend_y`, px) and the caption lines `notes` below it, 16 px apart.
+pub(crate) fn legend_and_notes(
+    s: &mut String,
+    variants: &[&str],
+    x0: f64,
+    legend_y: f64,
+    notes: &[String],
+) {
+    let mut x = x0;
+    for (vi, v) in variants.iter().enumerate() {
+        let label = format!("variant {v}");
+        let _ = writeln!(
+            s,
+            r#"<rect x="{x:.1}" y="{:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{legend_y:.1}">{}</text>"#,
+            legend_y - 10.0,
+            super::VARIANT_COLOURS[vi % super::VARIANT_COLOURS.len()],
+            x + 16.0,
+            super::xml(&label)
+        );
+        x += 30.0 + 7.0 * label.chars().count() as f64;
+    }
+    for (k, line) in notes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text class="caption" x="{:.1}" y="{:.1}" font-size="11" fill="#333">{}</text>"##,
+            x0,
+            legend_y + 28.0 + 16.0 * k as f64,
+            super::xml(line)
+        );
+    }
+}

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use paleomech_engine::optimize::study::StudyResults;
 
 use super::bars::{
-    Bar, Group, Plot, comparison_notes, grouped_bars, one_bw_line, paper_bands, paper_markers,
+    Bar, Group, Plot, comparison_notes, grouped_bars, legend_and_notes, one_bw_line, paper_bands,
+    paper_markers,
 };
 use super::paper_values::{PaperValue, Relation};
 use super::{VARIANT_COLOURS, fmt2, unique, xml};
@@ -131,28 +132,7 @@ pub fn max_load_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> Stri
     let slots = grouped_bars(&mut s, &plot, &groups, "max vertical GRF λ* (BW)", 1.0);
     one_bw_line(&mut s, &plot);
     paper_markers(&mut s, &plot, paper, &keys, &slots);
-    let mut x = plot.x;
-    for (vi, v) in variants.iter().enumerate() {
-        let label = format!("variant {v}");
-        let _ = writeln!(
-            s,
-            r#"<rect x="{x:.1}" y="{:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{legend_y:.1}">{}</text>"#,
-            legend_y - 10.0,
-            VARIANT_COLOURS[vi % VARIANT_COLOURS.len()],
-            x + 16.0,
-            xml(&label)
-        );
-        x += 30.0 + 7.0 * label.chars().count() as f64;
-    }
-    for (k, line) in caption.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            r##"<text class="caption" x="{:.1}" y="{:.1}" font-size="11" fill="#333">{}</text>"##,
-            plot.x,
-            legend_y + 28.0 + 16.0 * k as f64,
-            xml(line)
-        );
-    }
+    legend_and_notes(&mut s, &variants, plot.x, legend_y, &caption);
     s.push_str("</svg>\n");
     s
 }
