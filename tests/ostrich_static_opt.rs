@@ -24,7 +24,9 @@
 //!    against OpenSim's activations: **1e-3** (recorded 2026-12-15: 5.5e-6). The pose (< 1e-6)
 //!    and the applied generalised forces (OpenSim inverse dynamics, < 1e-9 relative) are checked
 //!    equal first.
-//! 2. End to end, Paleomech's own moment arms: recorded 1.76e-2 (R_IC); **not** held to 1e-3,
+//! 2. End to end, Paleomech's own moment arms: recorded 3.26e-2 (R_ILFBa; 1.76e-2, R_IC, before
+//!    the MTP reserve was costed (τ/738)² as OpenSim's bounded CoordinateActuator instead of τ²:
+//!    the cheaper reserve redistributes the same moment-arm difference); **not** held to 1e-3,
 //!    only guarded against getting worse ([`KNOWN_END_TO_END`]). The cause is the moment arms,
 //!    not the optimiser: (a) R_FCM about R_knee_angle, Paleomech −0.02882 m = OpenSim's own
 //!    −dL/dq (finite differences of `getLength`), OpenSim's `computeMomentArm` −0.00944 m. R_FCM
@@ -35,8 +37,8 @@
 //!    OpenSim's moment arm and the force its dynamics (and StaticOptimization) apply both lack
 //!    it. (b) Wrapping: R_ILFBa/p (torus + cylinder) differ by up to 5e-4 m (R_knee_varus),
 //!    within the ostrich disagreements recorded by `plugins/osim/tests/differential.rs`. With
-//!    only (a) taken from OpenSim the activations differ by 1.18e-3 (R_EDL), guarded by
-//!    [`KNOWN_AFTER_MOVING_POINT`].
+//!    only (a) taken from OpenSim the activations differ by 5.8e-8 (R_AMB1; 1.18e-3 with the old
+//!    reserve cost), guarded by [`KNOWN_AFTER_MOVING_POINT`].
 //!
 //! Activation bounds: the model sets `minimum_activation` = `min_control` = 0.02 on every muscle
 //! (not OpenSim's default 0.01 of [`ActivationBounds::OPENSIM`]); OpenSim's StaticOptimization
@@ -59,10 +61,13 @@ const ACTIVATION_TOLERANCE: f64 = 1e-3;
 const POSE_TOLERANCE: f64 = 1e-6;
 /// (muscle, coordinate) whose OpenSim moment arm misses a MovingPathPoint term (module docs).
 const OPENSIM_MOVING_POINT_DEFECT: [(&str, &str); 1] = [("R_FCM", "R_knee_angle")];
-/// Recorded end-to-end max |Δa| (2026-12-15, OpenSim 4.6): 1.76e-2 (R_IC); guard at 2e-2.
-const KNOWN_END_TO_END: f64 = 2e-2;
-/// Recorded max |Δa| with only the MovingPathPoint entry taken from OpenSim: 1.18e-3 (R_EDL),
-/// from the remaining wrap moment-arm differences; guard at 1.5e-3.
+/// Recorded end-to-end max |Δa| (2026-12-17, OpenSim 4.6, MTP reserve cost (τ/738)²): 3.26e-2
+/// (R_ILFBa); guard at 3.5e-2. With OpenSim's R_FCM knee moment arm it falls to 5.8e-8, so the
+/// whole difference is that moment arm (module docs).
+const KNOWN_END_TO_END: f64 = 3.5e-2;
+/// Recorded max |Δa| with only the MovingPathPoint entry taken from OpenSim: 5.8e-8 (R_AMB1;
+/// 1.18e-3, R_EDL, with the MTP reserve costed τ²), from the remaining wrap moment-arm
+/// differences; guard at 1.5e-3.
 const KNOWN_AFTER_MOVING_POINT: f64 = 1.5e-3;
 /// Gravity of the oracle (m/s²); must equal the scene's `StudySpec.gravity`.
 const ORACLE_GRAVITY: f64 = 9.81;

@@ -184,6 +184,24 @@ fn problem(dir: &Path, script: &str) -> (usize, String) {
     (p.at.map(|a| a.line).unwrap_or(0), p.message.clone())
 }
 
+/// Muscle points from a selection's centroid and a mesh landmark, in the bone's frame: the
+/// centroid of the sphere's top cap (the pole and its first ring, symmetric about the axis)
+/// lies on the axis, and landmark 0 is the pole (0.01, 0.2, −0.03 + 0.02) m.
+#[test]
+fn muscle_points_from_centroids_and_landmarks() {
+    let dir = assets("points");
+    let script = format!(
+        "{BUILD}\nlet cap = select(ball, #{{ sphere: [[0.01, 0.2, -0.01], 0.008] }});\n\
+         muscle(\"m\", #{{ points: [#{{ body: \"a\", at: centroid(cap) }}, #{{ body: \"b\", at: landmark(ball, 0) }}], fmax: 100.0 }});"
+    );
+    let scene = load(&dir, &script).unwrap();
+    let m = &scene.model.muscles[0];
+    let (p0, p1) = (m.points[0].location, m.points[1].location);
+    assert!((p0.x - 0.01).abs() < 1e-12 && (p0.y - 0.2).abs() < 1e-12, "{p0}");
+    assert!(p0.z > -0.03 + 0.015 && p0.z < -0.01, "{p0}");
+    assert!(p1.distance(DVec3::new(0.01, 0.2, -0.01)) < 1e-12, "{p1}");
+}
+
 #[test]
 fn bad_input_gives_positioned_errors() {
     let dir = assets("bad");
