@@ -114,12 +114,11 @@ fn strength_variants_are_table_3() {
     let spec = s.study.as_ref().unwrap();
     let names: Vec<&str> = spec.variants.iter().map(|v| v.name.as_str()).collect();
     assert_eq!(names, ["1", "2", "3", "4", "3_this_model"]);
-    // Variant 1: 2 BW for every MTU (per muscle, so that the abductor scale can act on it).
-    let FmaxSource::BodyWeights(v1) = &spec.variants[0].fmax else {
-        panic!("variant 1 is not per muscle");
-    };
-    assert_eq!(v1.len(), 33);
-    assert!(v1.values().all(|f| *f == 2.0));
+    assert_eq!(spec.variants[0].fmax, FmaxSource::AllBodyWeights(2.0));
+    // The abductor-strength parameter (nominal 1) scales group 4 in every variant.
+    for v in &spec.variants {
+        assert_eq!(v.group_scale.get("4"), Some(&1.0), "{}", v.name);
+    }
     for (v, col) in [(1, "v2_fmax_bw"), (2, "v3_fmax_bw"), (3, "v4_fmax_bw")] {
         let FmaxSource::BodyWeights(t) = &spec.variants[v].fmax else {
             panic!("variant {} is not per muscle", v + 1);

@@ -426,24 +426,17 @@ reserve("r_mtp_flexion", #{ bound: 64.04 });
 // stay on the midline (README); a scale on their Fmax in every variant shows what it would take.
 let ABDUCTOR_SCALE = param("hip_abductor_strength_scale", #{ nominal: 1.0, lo: 0.5, hi: 4.0, unit: "1",
     source: "assumption: scales the Fmax of Table 3 group 4 (PIFI1, IFE, ITCa, ITCp, PIFE1-3) in every variant" });
-const GROUP4 = ["PIFI1", "IFE", "ITCa", "ITCp", "PIFE1", "PIFE2", "PIFE3"];
-fn scaled(table, names, k) {
-    let t = table;
-    for n in names { t[n] = t[n] * k; }
-    t
-}
-let V1 = #{};
-for m in FMAX_BW_V2.keys() { V1[m] = 2.0; }
-strength("1", #{ fmax_bw_by_muscle: scaled(V1, GROUP4, ABDUCTOR_SCALE) });         // constant 2 BW
-strength("2", #{ fmax_bw_by_muscle: scaled(FMAX_BW_V2, GROUP4, ABDUCTOR_SCALE) }); // by functional group
-strength("3", #{ fmax_bw_by_muscle: scaled(FMAX_BW_V3, GROUP4, ABDUCTOR_SCALE) }); // Sellers-style
-strength("4", #{ fmax_bw_by_muscle: scaled(FMAX_BW_V4, GROUP4, ABDUCTOR_SCALE) }); // data-driven
+let ABDUCTORS = #{ "4": ABDUCTOR_SCALE };                 // muscle group -> Fmax factor
+strength("1", #{ fmax_bw: 2.0, scale_groups: ABDUCTORS });                  // constant 2 BW
+strength("2", #{ fmax_bw_by_muscle: FMAX_BW_V2, scale_groups: ABDUCTORS }); // by functional group
+strength("3", #{ fmax_bw_by_muscle: FMAX_BW_V3, scale_groups: ABDUCTORS }); // Sellers-style
+strength("4", #{ fmax_bw_by_muscle: FMAX_BW_V4, scale_groups: ABDUCTORS }); // data-driven
 // Variant 3 computed on this model: Table 3's variant-3 muscle masses (11.25 % of body mass in
 // Sellers et al. 2017's proportions, model-independent) with ℓo = this model's own MTU
 // excursions (mtu_excursions below) instead of the paper's; Fmax = m σ/(ρ ℓo) in the engine.
 // Transcribed from data/table3_fmax.csv (v3_mass_g / 1000; tests/coelophysis_study.rs checks).
 const TABLE3_V3_MASS_KG = #{ IT1: 0.050329, IT2a: 0.025164, IT2p: 0.025164, IT3: 0.064907, AMB: 0.050329, FMTE: 0.059006, FMTI: 0.059006, PIFI1: 0.041651, PIFI2: 0.041651, PIFE1: 0.041651, PIFE2: 0.041651, PIFE3: 0.041651, IFE: 0.041651, ITCa: 0.020826, ITCp: 0.020826, ILFB: 0.066642, FTE: 0.066642, FTI1: 0.066642, FTI3: 0.066642, ADD1: 0.070807, ADD2: 0.070807, CFL: 0.070807, CFB: 0.070807, ISTR: 0.070807, GL: 0.046858, GM: 0.031239, FDL: 0.01909, FHL: 0.01909, FL: 0.031239, FB: 0.020826, EDL: 0.019958, TA: 0.020826, EHL: 0.019958 };
-strength("3_this_model", #{ sellers_mass_kg_by_muscle: scaled(TABLE3_V3_MASS_KG, GROUP4, ABDUCTOR_SCALE) });
+strength("3_this_model", #{ sellers_mass_kg_by_muscle: TABLE3_V3_MASS_KG, scale_groups: ABDUCTORS });
 
 // MTU excursions across the ROM (strength variant 3's rule: hip abduction 15 deg, long-axis
 // rotation 0 deg, every flexion coordinate of the stance leg over its range), reported beside

@@ -38,6 +38,19 @@ pub struct StrengthVariant {
     pub name: String,
     /// Fmax of each muscle.
     pub fmax: FmaxSource,
+    /// Muscle `group` → factor on the Fmax of that group's muscles (e.g. a sensitivity parameter
+    /// on the hip abductors); empty = none.
+    pub group_scale: BTreeMap<String, f64>,
+}
+
+/// `fmax` (N, model muscle order) with `variant`'s group factors applied.
+fn scaled(model: &Model, variant: &StrengthVariant, mut fmax: Vec<f64>) -> Vec<f64> {
+    for (f, m) in fmax.iter_mut().zip(&model.muscles) {
+        if let Some(k) = m.group.as_ref().and_then(|g| variant.group_scale.get(g)) {
+            *f *= k;
+        }
+    }
+    fmax
 }
 
 /// The Fmax estimates behind one variant resolved from this model (`results.json`).
@@ -49,7 +62,8 @@ pub struct VariantEstimates {
     pub estimates: Vec<FmaxEstimate>,
 }
 
-/// Fmax of every muscle (N) under `variant`, for a body weight `body_weight` (N). A
+/// Fmax of every muscle (N) under `variant`, for a body weight `body_weight` (N), with the
+/// variant's group factors applied. A
 /// [`FmaxSource::SellersOnModel`] variant must be resolved first ([`resolve_strength`]).
 pub fn fmax_of(
     model: &Model,
@@ -70,17 +84,20 @@ pub fn fmax_of(
             })
             .collect::<Result<Vec<_>, _>>()
     };
-    match &variant.fmax {
-        FmaxSource::Model => Ok(model.muscles.iter().map(|m| m.fmax).collect()),
-        FmaxSource::AllBodyWeights(k) => Ok(vec![k * body_weight; model.muscles.len()]),
-        FmaxSource::BodyWeights(t) => lookup(t, body_weight),
-        FmaxSource::Newtons(t) => lookup(t, 1.0),
-        FmaxSource::SellersOnModel(_) => Err(StudyError::Spec(format!(
-            "strength variant '{}' (variant 3 on this model) is not resolved: call \
-             optimize::strength::resolve_strength first",
-            variant.name
-        ))),
-    }
+    let fmax = match &variant.fmax {
+        FmaxSource::Model => model.muscles.iter().map(|m| m.fmax).collect(),
+        FmaxSource::AllBodyWeights(k) => vec![k * body_weight; model.muscles.len()],
+        FmaxSource::BodyWeights(t) => lookup(t, body_weight)?,
+        FmaxSource::Newtons(t) => lookup(t, 1.0)?,
+        FmaxSource::SellersOnModel(_) => {
+            return Err(StudyError::Spec(format!(
+                "strength variant '{}' (variant 3 on this model) is not resolved: call \
+                 optimize::strength::resolve_strength first",
+                variant.name
+            )));
+        }
+    };
+    Ok(scaled(model, variant, fmax))
 }
 
 /// `spec` with every [`FmaxSource::SellersOnModel`] variant turned into newtons from `model`'s
@@ -166,7 +183,7 @@ pub fn fmax_from_results(
     let Some(resolved) = estimates.iter().find(|e| e.variant == variant.name) else {
         return fmax_of(model, variant, body_weight);
     };
-    model
+    let fmax = model
         .muscles
         .iter()
         .map(|m| {
@@ -182,5 +199,46 @@ pub fn fmax_from_results(
                     ))
                 })
         })
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(scaled(model, variant, fmax))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::scene::load_scene_source;
+
+    /// `scale_groups` multiplies the Fmax of that group's muscles only, in every source.
+    #[test]
+    fn group_scale_multiplies_only_its_group() {
+        let scene = load_scene_source(
+            Path::new("g.rhai"),
+            Path::new("/none"),
+            r#"
+            body("trunk", #{ mass: 10.0 });
+            body("leg", #{ mass: 1.0, com: [0.0, -0.2, 0.0] });
+            joint("root", #{ type: "weld", parent: "ground", child: "trunk" });
+            joint("hip", #{ type: "pin", parent: "trunk", child: "leg",
+                coordinates: [#{ name: "q", range_deg: [-90.0, 90.0] }] });
+            muscle("a", #{ points: [#{ body: "trunk", at: [-0.05, 0.0, 0.0] }, #{ body: "leg", at: [0.0, -0.1, 0.0] }],
+                fmax: 100.0, group: "4" });
+            muscle("b", #{ points: [#{ body: "trunk", at: [0.05, 0.0, 0.0] }, #{ body: "leg", at: [0.0, -0.1, 0.0] }],
+                fmax: 200.0, group: "2" });
+            ground_contact(#{ body: "leg", at: [0.0, -0.4, 0.0] });
+            pose("p", #{ deg: #{ q: 10.0 } });
+            strength("model", #{ model: true, scale_groups: #{ "4": 1.5 } });
+            strength("bw", #{ fmax_bw: 2.0, scale_groups: #{ "4": 0.5 } });
+            max_load_study(#{ hip_height: 0.4 });
+            "#,
+        )
+        .unwrap();
+        let spec = scene.study.unwrap();
+        let bw = 11.0 * 9.81;
+        let f = fmax_of(&scene.model, &spec.variants[0], bw).unwrap();
+        assert_eq!(f, vec![150.0, 200.0]);
+        let f = fmax_of(&scene.model, &spec.variants[1], bw).unwrap();
+        assert_eq!(f, vec![0.5 * 2.0 * bw, 2.0 * bw]);
+    }
 }

@@ -197,7 +197,10 @@ fn muscle_points_from_centroids_and_landmarks() {
     let scene = load(&dir, &script).unwrap();
     let m = &scene.model.muscles[0];
     let (p0, p1) = (m.points[0].location, m.points[1].location);
-    assert!((p0.x - 0.01).abs() < 1e-12 && (p0.y - 0.2).abs() < 1e-12, "{p0}");
+    assert!(
+        (p0.x - 0.01).abs() < 1e-12 && (p0.y - 0.2).abs() < 1e-12,
+        "{p0}"
+    );
     assert!(p0.z > -0.03 + 0.015 && p0.z < -0.01, "{p0}");
     assert!(p1.distance(DVec3::new(0.01, 0.2, -0.01)) < 1e-12, "{p1}");
 }

@@ -12,6 +12,7 @@
 //! motion_pose("run", #{ file: "model/motions/Ostrich_Run.mot", time: 0.335 });
 //! strength("model", #{ model: true });                // or fmax_bw: 2.0, fmax_bw_by_muscle: #{…}
 //! strength("3m", #{ sellers_mass_kg_by_muscle: #{…} }); // variant 3 on this model's excursions
+//! strength("2", #{ fmax_bw_by_muscle: #{…}, scale_groups: #{ "4": 1.5 } }); // × 1.5 on group 4
 //! max_load_study(#{ hip_height: 0.9, extensors: #{ hip: "R_hip_extension" }, mtp: "R_mtp_angle" });
 //! // extensor means over anatomical groups (muscle `group`) or named muscles instead of the sign rule:
 //! // max_load_study(#{ …, extensor_groups: #{ hip: ["2"], knee: ["3"], ankle: ["6"] } });
@@ -217,8 +218,20 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
             "fmax_bw_by_muscle",
             "fmax_n_by_muscle",
             "sellers_mass_kg_by_muscle",
+            "scale_groups",
         ],
     )?;
+    let group_scale = o
+        .map("scale_groups")?
+        .map(|m| number_map(&call, "scale_groups", m))
+        .transpose()?
+        .unwrap_or_default();
+    if let Some((g, k)) = group_scale
+        .iter()
+        .find(|(_, k)| !(k.is_finite() && **k > 0.0))
+    {
+        return Err(format!("{call}: scale_groups.{g} must be > 0, got {k}"));
+    }
     let mut sources = Vec::new();
     if o.bool_or("model", false)? {
         sources.push(FmaxSource::Model);
@@ -255,6 +268,7 @@ fn parse_strength(name: &str, opts: Map) -> Result<StrengthVariant, String> {
         1 => Ok(StrengthVariant {
             name: name.to_string(),
             fmax: sources.remove(0),
+            group_scale,
         }),
         0 => Err(format!(
             "{call}: give one of model: true, fmax_bw, fmax_bw_by_muscle, fmax_n_by_muscle or sellers_mass_kg_by_muscle"
