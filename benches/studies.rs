@@ -1,6 +1,6 @@
-//! Wall time of the studies a user runs: the whole default *Coelophysis* study (3 postures × 4
-//! strength variants: postures balanced, paths and moment arms, LP + QP + bisection cross-check
-//! per combination, speeds) and one maximal-load solve of the Rankin 2016 ostrich (34 muscles):
+//! Wall time of the studies a user runs: the whole default *Coelophysis* study (3 postures × 5
+//! strength variants: postures balanced with the foot on the midline, paths and moment arms, the
+//! excursions for variant 3 on the model, LP + QP + bisection cross-check per combination, speeds) and one maximal-load solve of the Rankin 2016 ostrich (34 muscles):
 //! the exact LP against the paper's bisection of static optimisations.
 //!
 //! `cargo bench --bench studies`. The OpenSim side of the ostrich comparison (a bisection of
@@ -26,7 +26,7 @@ fn studies(c: &mut Criterion) {
     let spec = coelophysis.study.clone().expect("study");
     let mut g = c.benchmark_group("studies");
     g.sample_size(10);
-    g.bench_function("coelophysis_12_combinations", |b| {
+    g.bench_function("coelophysis_study", |b| {
         b.iter(|| run_study(black_box(&coelophysis.model), black_box(&spec)).unwrap())
     });
     let ostrich = load_scene_with(
@@ -48,9 +48,9 @@ fn studies(c: &mut Criterion) {
     g.bench_function("ostrich_posture_and_problem", |b| {
         b.iter(|| combination_problem(black_box(&ostrich.model), black_box(&ospec), 0, 0).unwrap())
     });
-    // `paleomech sensitivity scenes/coelophysis` without its file output: 1 + 2 × 6 studies.
+    // `paleomech sensitivity scenes/coelophysis` without its file output: 1 + 2 × (params) studies.
     let dir = root().join("scenes/coelophysis");
-    g.bench_function("coelophysis_sensitivity_6_params", |b| {
+    g.bench_function("coelophysis_sensitivity", |b| {
         b.iter(|| {
             one_at_a_time(&coelophysis.params, &[], |o| {
                 let s = load_scene_with_params(&dir, None, o).map_err(|e| e.to_string())?;
