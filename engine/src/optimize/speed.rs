@@ -252,10 +252,24 @@ impl BirdsModel {
     /// then golden-section refinement (to 1e-12 in phase) around the best grid point.
     pub fn peak_vertical_grf(&self, u: f64) -> Result<(f64, f64), SpeedError> {
         check("dimensionless speed", u, true)?;
+        // The harmonics' amplitudes depend on u only: computed once, not per phase (the same
+        // expressions in the same order as `vertical_grf`, so the same bits).
+        let amplitudes: Vec<(f64, f64)> = self
+            .vertical_grf
+            .coefficients
+            .iter()
+            .map(|c| (f64::from(c.n), c.scale * u.powf(c.exponent) + c.offset))
+            .collect();
+        let grf = |phase: f64| -> f64 {
+            amplitudes
+                .iter()
+                .map(|(n, a)| a * (n * std::f64::consts::PI * phase).sin())
+                .sum()
+        };
         const N: usize = 4000;
         let (mut best_i, mut best) = (0, f64::NEG_INFINITY);
         for i in 0..=N {
-            let f = self.vertical_grf(u, i as f64 / N as f64);
+            let f = grf(i as f64 / N as f64);
             if f > best {
                 best = f;
                 best_i = i;
@@ -269,24 +283,24 @@ impl BirdsModel {
         let g = 0.5 * (5f64.sqrt() - 1.0);
         let mut c = b - g * (b - a);
         let mut d = a + g * (b - a);
-        let (mut fc, mut fd) = (self.vertical_grf(u, c), self.vertical_grf(u, d));
+        let (mut fc, mut fd) = (grf(c), grf(d));
         while b - a > 1e-12 {
             if fc > fd {
                 b = d;
                 d = c;
                 fd = fc;
                 c = b - g * (b - a);
-                fc = self.vertical_grf(u, c);
+                fc = grf(c);
             } else {
                 a = c;
                 c = d;
                 fc = fd;
                 d = a + g * (b - a);
-                fd = self.vertical_grf(u, d);
+                fd = grf(d);
             }
         }
         let t = 0.5 * (a + b);
-        let ft = self.vertical_grf(u, t);
+        let ft = grf(t);
         Ok(if ft >= best {
             (ft, t)
         } else {
@@ -384,6 +398,16 @@ mod tests {
 
     fn model() -> BirdsModel {
         BirdsModel::bundled().unwrap()
+    }
+
+    /// The peak search's precomputed amplitudes give the same bits as `vertical_grf`.
+    #[test]
+    fn peak_equals_the_curve_at_its_phase_bit_for_bit() {
+        let m = model();
+        for u in [0.3, 1.0, 2.5] {
+            let (peak, phase) = m.peak_vertical_grf(u).unwrap();
+            assert_eq!(peak, m.vertical_grf(u, phase), "{u}");
+        }
     }
 
     #[test]
