@@ -248,8 +248,10 @@ impl BirdsModel {
             .sum()
     }
 
-    /// Peak vertical GRF over stance (BW) and its phase: global search on a 4001-point grid,
-    /// then golden-section refinement (to 1e-12 in phase) around the best grid point.
+    /// Peak vertical GRF over stance (BW) and its phase: every local maximum of a 401-point grid
+    /// (the series has 6 harmonics, so at most a dozen extrema over stance) is refined by golden
+    /// section to 1e-12 in phase, and the highest wins, so two humps of nearly equal height
+    /// (walking) are both refined instead of trusting the grid to pick between them.
     pub fn peak_vertical_grf(&self, u: f64) -> Result<(f64, f64), SpeedError> {
         check("dimensionless speed", u, true)?;
         // The harmonics' amplitudes depend on u only: computed once, not per phase (the same
@@ -266,46 +268,47 @@ impl BirdsModel {
                 .map(|(n, a)| a * (n * std::f64::consts::PI * phase).sin())
                 .sum()
         };
-        const N: usize = 4000;
-        let (mut best_i, mut best) = (0, f64::NEG_INFINITY);
-        for i in 0..=N {
-            let f = grf(i as f64 / N as f64);
-            if f > best {
-                best = f;
-                best_i = i;
-            }
-        }
+        const N: usize = 400;
         let h = 1.0 / N as f64;
-        let (mut a, mut b) = (
-            (best_i as f64 * h - h).max(0.0),
-            (best_i as f64 * h + h).min(1.0),
-        );
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let mut c = b - g * (b - a);
-        let mut d = a + g * (b - a);
-        let (mut fc, mut fd) = (grf(c), grf(d));
-        while b - a > 1e-12 {
-            if fc > fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - g * (b - a);
-                fc = grf(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + g * (b - a);
-                fd = grf(d);
+        let f: Vec<f64> = (0..=N).map(|i| grf(i as f64 * h)).collect();
+        let golden = |mut a: f64, mut b: f64| -> (f64, f64) {
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let mut c = b - g * (b - a);
+            let mut d = a + g * (b - a);
+            let (mut fc, mut fd) = (grf(c), grf(d));
+            while b - a > 1e-12 {
+                if fc > fd {
+                    b = d;
+                    d = c;
+                    fd = fc;
+                    c = b - g * (b - a);
+                    fc = grf(c);
+                } else {
+                    a = c;
+                    c = d;
+                    fc = fd;
+                    d = a + g * (b - a);
+                    fd = grf(d);
+                }
+            }
+            let t = 0.5 * (a + b);
+            (grf(t), t)
+        };
+        let mut best = (f64::NEG_INFINITY, 0.0);
+        for i in 0..=N {
+            let left = if i == 0 { f64::NEG_INFINITY } else { f[i - 1] };
+            let right = if i == N { f64::NEG_INFINITY } else { f[i + 1] };
+            if f[i] >= left && f[i] >= right {
+                let t = i as f64 * h;
+                // The grid point itself competes too (a maximum at an end of stance).
+                for cand in [(f[i], t), golden((t - h).max(0.0), (t + h).min(1.0))] {
+                    if cand.0 > best.0 {
+                        best = cand;
+                    }
+                }
             }
         }
-        let t = 0.5 * (a + b);
-        let ft = grf(t);
-        Ok(if ft >= best {
-            (ft, t)
-        } else {
-            (best, best_i as f64 * h)
-        })
+        Ok(best)
     }
 
     /// Dimensionless speed Û whose predicted peak vertical GRF equals `peak_bw` (BW), by
@@ -398,6 +401,20 @@ mod tests {
 
     fn model() -> BirdsModel {
         BirdsModel::bundled().unwrap()
+    }
+
+    /// The refined local maxima find the global maximum of a 10⁵-point scan (to its resolution),
+    /// from walking (two humps) to fast running.
+    #[test]
+    fn peak_is_the_global_maximum_of_a_dense_scan() {
+        let m = model();
+        for u in [0.2, 0.3, 0.5, 0.8, 1.0, 1.5, 2.5, 4.0] {
+            let (peak, _) = m.peak_vertical_grf(u).unwrap();
+            let dense = (0..=100_000)
+                .map(|i| m.vertical_grf(u, i as f64 / 100_000.0))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(peak >= dense - 1e-12 && peak - dense < 1e-6, "{u}: {peak} vs {dense}");
+        }
     }
 
     /// The peak search's precomputed amplitudes give the same bits as `vertical_grf`.
