@@ -413,7 +413,10 @@ mod tests {
             let dense = (0..=100_000)
                 .map(|i| m.vertical_grf(u, i as f64 / 100_000.0))
                 .fold(f64::NEG_INFINITY, f64::max);
-            assert!(peak >= dense - 1e-12 && peak - dense < 1e-6, "{u}: {peak} vs {dense}");
+            assert!(
+                peak >= dense - 1e-12 && peak - dense < 1e-6,
+                "{u}: {peak} vs {dense}"
+            );
         }
     }
 
