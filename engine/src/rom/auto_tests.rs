@@ -6,40 +6,9 @@
 use glam::{DMat3, DVec3};
 
 use super::*;
-use crate::geometry::acs::AnatomicalFrame;
 use crate::geometry::mesh::TriMesh;
 
-const FRAME: AnatomicalFrame = AnatomicalFrame {
-    origin: DVec3::ZERO,
-    rotation: DMat3::IDENTITY,
-};
-
-/// Closed box [lo, hi] (outward triangles).
-fn box_mesh(lo: DVec3, hi: DVec3) -> TriMesh {
-    let v: Vec<DVec3> = (0..8)
-        .map(|i| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        })
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let mut t = Vec::new();
-    for q in quads {
-        t.push([q[0], q[1], q[2]]);
-        t.push([q[0], q[2], q[3]]);
-    }
-    TriMesh::new(v, t).unwrap()
-}
+use super::tests::{IDENTITY_FRAME as FRAME, box_mesh};
 
 const W: f64 = 0.004;
 const L: f64 = 0.05;

@@ -6,13 +6,13 @@ use super::*;
 use crate::geometry::acs::AnatomicalFrame;
 use crate::geometry::mesh::TriMesh;
 
-const IDENTITY_FRAME: AnatomicalFrame = AnatomicalFrame {
+pub(super) const IDENTITY_FRAME: AnatomicalFrame = AnatomicalFrame {
     origin: DVec3::ZERO,
     rotation: DMat3::IDENTITY,
 };
 
 /// Closed box [lo, hi] (outward triangles).
-fn box_mesh(lo: DVec3, hi: DVec3) -> TriMesh {
+pub(super) fn box_mesh(lo: DVec3, hi: DVec3) -> TriMesh {
     let v: Vec<DVec3> = (0..8)
         .map(|i| {
             DVec3::new(
