@@ -12,9 +12,9 @@ use std::path::Path;
 use std::rc::Rc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use paleomech::engine::optimize::max_load::{max_load, max_load_bisection, max_load_lp};
-use paleomech::engine::optimize::sensitivity::one_at_a_time;
-use paleomech::engine::optimize::study::{combination_problem, run_study};
+use paleomech::engine::optimize::one_at_a_time;
+use paleomech::engine::optimize::{combination_problem, run_study};
+use paleomech::engine::optimize::{max_load, max_load_bisection, max_load_lp};
 use paleomech::engine::scene::{load_scene, load_scene_with, load_scene_with_params};
 
 fn root() -> &'static Path {

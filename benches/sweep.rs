@@ -14,7 +14,7 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use paleomech::engine::scene::{load_scene, load_scene_with_params};
-use paleomech::engine::sweep::evaluate::SampleEvaluator;
+use paleomech::engine::sweep::SampleEvaluator;
 
 fn sweep(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/coelophysis");

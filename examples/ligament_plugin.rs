@@ -19,7 +19,7 @@
 //! τ / (M g L sin θ) in the one-joint model of the tests (see `ligament_raises_the_maximal_load`).
 
 use bevy_ecs::prelude::*;
-use paleomech::engine::ecs::loads_system::loads_system;
+use paleomech::engine::ecs::loads_system;
 use paleomech::engine::ecs::{GeneralisedLoads, KinematicState, MechanicsSystems, ModelResource};
 use paleomech::engine::prelude::*;
 

@@ -12,12 +12,12 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use glam::DVec3;
-use paleomech::engine::geometry::mesh::TriMesh;
-use paleomech::engine::geometry::mesh_io::read_mesh;
-use paleomech::engine::mass::hull::{hull_mass_properties, sellers_2012_whole_body};
-use paleomech::engine::mass::trimesh::mass_properties;
+use paleomech::engine::geometry::TriMesh;
+use paleomech::engine::geometry::read_mesh;
+use paleomech::engine::mass::mass_properties;
+use paleomech::engine::mass::{hull_mass_properties, sellers_2012_whole_body};
 use paleomech::engine::model::Model;
-use paleomech::engine::model::validate::build_tree;
+use paleomech::engine::model::build_tree;
 use paleomech_osim::import_osim;
 
 /// Density used for the hull estimate (kg/m³): water, as is usual with Sellers et al. (2012)'s

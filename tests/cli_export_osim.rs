@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use paleomech_engine::model::Model;
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::paths::{PathModel, WrapHistory};
 use paleomech_engine::scene::load_scene_with;
 
 fn root() -> &'static Path {

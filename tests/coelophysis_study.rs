@@ -6,9 +6,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use paleomech::engine::model::validate::build_tree;
-use paleomech::engine::optimize::study::{FmaxSource, run_study};
-use paleomech::engine::paths::path::{PathModel, WrapHistory};
+use paleomech::engine::model::build_tree;
+use paleomech::engine::optimize::{FmaxSource, run_study};
+use paleomech::engine::paths::{PathModel, WrapHistory};
 use paleomech::engine::scene::{Scene, load_scene};
 
 fn scene() -> Scene {

@@ -49,9 +49,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
-use paleomech_engine::optimize::static_opt::{StaticOptOptions, solve_static};
-use paleomech_engine::optimize::study::combination_problem;
+use paleomech_engine::optimize::combination_problem;
 use paleomech_engine::optimize::{ActivationBounds, StaticProblem};
+use paleomech_engine::optimize::{StaticOptOptions, solve_static};
 use paleomech_engine::scene::load_scene_with;
 use serde_json::Value;
 

@@ -7,7 +7,7 @@ use std::process::Command;
 use std::rc::Rc;
 
 use paleomech_engine::scene::SceneIo;
-use paleomech_engine::scene::script::load_scene_source_with;
+use paleomech_engine::scene::load_scene_source_with;
 use serde_json::Value;
 
 fn ostrich_dir() -> std::path::PathBuf {

@@ -3,7 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
-use paleomech_engine::geometry::{fit_cylinder, fit_ellipsoid, fit_plane, fit_sphere};
+use paleomech_engine::geometry::{
+    fit_cylinder, fit_ellipsoid, fit_plane, fit_sphere, fit_sphere_algebraic,
+};
 use std::hint::black_box;
 
 const N: usize = 100_000;
@@ -78,19 +80,17 @@ fn bench_fits(c: &mut Criterion) {
     let mut g = c.benchmark_group("fits_100k");
     g.sample_size(10);
     g.bench_function("sphere_algebraic", |b| {
-        b.iter(|| fit_sphere::fit_sphere_algebraic(black_box(&sphere)))
+        b.iter(|| fit_sphere_algebraic(black_box(&sphere)))
     });
     g.bench_function("sphere_geometric", |b| {
-        b.iter(|| fit_sphere::fit_sphere(black_box(&sphere)))
+        b.iter(|| fit_sphere(black_box(&sphere)))
     });
-    g.bench_function("plane", |b| {
-        b.iter(|| fit_plane::fit_plane(black_box(&plane)))
-    });
+    g.bench_function("plane", |b| b.iter(|| fit_plane(black_box(&plane))));
     g.bench_function("cylinder_eberly_lm", |b| {
-        b.iter(|| fit_cylinder::fit_cylinder(black_box(&cylinder)))
+        b.iter(|| fit_cylinder(black_box(&cylinder)))
     });
     g.bench_function("ellipsoid_petrov", |b| {
-        b.iter(|| fit_ellipsoid::fit_ellipsoid(black_box(&ellipsoid)))
+        b.iter(|| fit_ellipsoid(black_box(&ellipsoid)))
     });
     g.finish();
 }

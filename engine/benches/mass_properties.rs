@@ -6,7 +6,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
-use paleomech_engine::mass::{hull, trimesh};
+use paleomech_engine::mass::{
+    check_closed_mesh, convex_hull, hull_mass_properties, mass_properties,
+};
 
 /// Torus with ring radius `big_r`, tube radius `small_r`, `nu` × `nv` quads (2 nu nv outward
 /// triangles).
@@ -55,17 +57,17 @@ fn bench(c: &mut Criterion) {
     let (v, f) = torus(0.3, 0.1, 1000, 500);
     assert_eq!(f.len(), 1_000_000);
     c.bench_function("trimesh_mass_properties_1M_triangles", |b| {
-        b.iter(|| trimesh::mass_properties(black_box(&v), black_box(&f), 1000.0))
+        b.iter(|| mass_properties(black_box(&v), black_box(&f), 1000.0))
     });
     c.bench_function("trimesh_check_closed_mesh_1M_triangles", |b| {
-        b.iter(|| trimesh::check_closed_mesh(black_box(&v), black_box(&f)))
+        b.iter(|| check_closed_mesh(black_box(&v), black_box(&f)))
     });
     let pts = cloud(100_000);
     c.bench_function("convex_hull_100k_points", |b| {
-        b.iter(|| hull::convex_hull(black_box(&pts)))
+        b.iter(|| convex_hull(black_box(&pts)))
     });
     c.bench_function("hull_mass_properties_100k_points", |b| {
-        b.iter(|| hull::hull_mass_properties(black_box(&pts), 1000.0))
+        b.iter(|| hull_mass_properties(black_box(&pts), 1000.0))
     });
 }
 

@@ -7,8 +7,8 @@
 //! on every coordinate, and per-BW external moments of ±30 N·m.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use paleomech_engine::optimize::max_load::{max_load, max_load_bisection, max_load_lp};
 use paleomech_engine::optimize::{ActivationBounds, Reserve, StaticProblem};
+use paleomech_engine::optimize::{max_load, max_load_bisection, max_load_lp};
 use std::hint::black_box;
 
 /// xorshift64* in [0, 1): deterministic, no dependency.

@@ -6,8 +6,8 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
-use paleomech_engine::paths::wrap::WrapStatus;
+use paleomech_engine::paths::WrapStatus;
+use paleomech_engine::paths::{PathModel, WrapHistory};
 use paleomech_engine::scene::{load_scene, load_scene_source};
 
 /// A two-body "knee" with one muscle whose straight line passes through the wrap surface at the

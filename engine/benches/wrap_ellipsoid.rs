@@ -5,8 +5,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
-use paleomech_engine::paths::wrap::{EllipsoidMethod, WrapEllipsoid, WrapSide};
-use paleomech_engine::paths::wrap_ellipsoid::{wrap_ellipsoid_geodesic, wrap_ellipsoid_opensim};
+use paleomech_engine::paths::{EllipsoidMethod, WrapEllipsoid, WrapSide};
+use paleomech_engine::paths::{wrap_ellipsoid_geodesic, wrap_ellipsoid_opensim};
 
 fn bench_wrap_ellipsoid(c: &mut Criterion) {
     let e = WrapEllipsoid {

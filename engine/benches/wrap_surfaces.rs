@@ -5,10 +5,10 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
-use paleomech_engine::paths::wrap::{Axis, WrapCylinder, WrapSide, WrapSphere, WrapTorus};
-use paleomech_engine::paths::wrap_cylinder::{wrap_cylinder_geodesic, wrap_cylinder_opensim};
-use paleomech_engine::paths::wrap_sphere::{wrap_sphere_geodesic, wrap_sphere_opensim};
-use paleomech_engine::paths::wrap_torus::{wrap_torus_geodesic, wrap_torus_opensim};
+use paleomech_engine::paths::{Axis, WrapCylinder, WrapSide, WrapSphere, WrapTorus};
+use paleomech_engine::paths::{wrap_cylinder_geodesic, wrap_cylinder_opensim};
+use paleomech_engine::paths::{wrap_sphere_geodesic, wrap_sphere_opensim};
+use paleomech_engine::paths::{wrap_torus_geodesic, wrap_torus_opensim};
 
 fn wrap_surfaces(c: &mut Criterion) {
     // Sphere and cylinder: the oblique oracle cases of docs/algorithms.md §A3/§A4 (R = 1).

@@ -8,9 +8,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use paleomech_engine::paths::continuity::{
-    ContinuityCurve, ContinuityReport, ContinuitySpec, continuity,
-};
+use paleomech_engine::paths::{ContinuityCurve, ContinuityReport, ContinuitySpec, continuity};
 
 use super::model_source::{default_out, load_model_source};
 use super::{CliError, write_atomically};

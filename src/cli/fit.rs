@@ -13,8 +13,8 @@ use glam::DVec3;
 use paleomech_engine::build::{
     FitGeometry, FitMethod, FitShape as BuildShape, SelectionRule, fit_points, select,
 };
-use paleomech_engine::geometry::mesh_io::read_mesh;
-use paleomech_engine::geometry::selection::{Region, parse_index_file};
+use paleomech_engine::geometry::read_mesh;
+use paleomech_engine::geometry::{Region, parse_index_file};
 use serde_json::Value;
 
 use super::CliError;

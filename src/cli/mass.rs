@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use glam::{DMat3, DVec3};
-use paleomech_engine::build::segment_mass::closed_mesh_mass;
+use paleomech_engine::build::closed_mesh_mass;
 use paleomech_engine::ecs::Sim;
-use paleomech_engine::ecs::mass_system::{MassIssues, WholeBody};
-use paleomech_engine::geometry::mesh::LengthUnit;
-use paleomech_engine::geometry::mesh_io::{MeshFormat, read_mesh};
-use paleomech_engine::mass::hull::hull_mass_properties;
+use paleomech_engine::ecs::{MassIssues, WholeBody};
+use paleomech_engine::geometry::LengthUnit;
+use paleomech_engine::geometry::{MeshFormat, read_mesh};
+use paleomech_engine::mass::hull_mass_properties;
 use serde_json::{Value, json};
 
 use super::{CliError, load_scene};

@@ -32,7 +32,7 @@ impl LoadedModel {
     pub fn require_study(
         &self,
         command: &str,
-    ) -> Result<&paleomech_engine::optimize::study::StudySpec, CliError> {
+    ) -> Result<&paleomech_engine::optimize::StudySpec, CliError> {
         self.scene.study.as_ref().ok_or_else(|| {
             CliError::user(match self.source {
                 ModelSource::Osim => format!(

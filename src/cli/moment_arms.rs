@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use paleomech_engine::paths::moment_arm_table::{MomentArmSpec, moment_arm_table};
-use paleomech_engine::paths::wrap::WrapMode;
+use paleomech_engine::paths::WrapMode;
+use paleomech_engine::paths::{MomentArmSpec, moment_arm_table};
 
 use super::model_source::{ModelSource, load_model_source};
 use super::{CliError, write_atomically};

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use paleomech_engine::ecs::Sim;
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::paths::{PathModel, WrapHistory};
 use paleomech_rerun::{RecordTimelines, RecordingSink, RerunPlugin, finish_recording};
 
 use super::model_source::default_out;

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use glam::DAffine3;
 use paleomech_engine::ecs::Sim;
-use paleomech_engine::model::validate::build_tree;
+use paleomech_engine::model::build_tree;
 use paleomech_engine::model::{CoordinateKind, Model};
 use paleomech_rerun::convert::{finite_pose, transform, vec3};
 use paleomech_rerun::record::{log, path};

@@ -5,8 +5,8 @@
 
 use paleomech_engine::ecs::{LoadCase, PrescribedCoordinates, Sim};
 use paleomech_engine::model::Model;
-use paleomech_engine::optimize::strength::fmax_from_results;
-use paleomech_engine::optimize::study::{ReplayCheck, StudyResults, StudySpec};
+use paleomech_engine::optimize::fmax_from_results;
+use paleomech_engine::optimize::{ReplayCheck, StudyResults, StudySpec};
 use paleomech_rapier::BuildOptions;
 use paleomech_rapier::plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 

@@ -6,7 +6,7 @@
 //! R metres of the joint centre (the articular surfaces) out of the collision test.
 //!
 //! **Default.** With none of `--ignore-within`, `--articular`, `--translations`, the engine's
-//! default ([`paleomech_engine::rom::auto`], [`paleomech_engine::rom::prepare_joint_default`])
+//! default (`paleomech_engine::rom::auto`, [`paleomech_engine::rom::prepare_joint_default`])
 //! applies: bones free at neutral get the interpenetration test alone; bones that touch at
 //! neutral (bone models without cartilage, such as the Rankin et al. ostrich hip) have their
 //! neutral contact zone taken as articular surface: left out of the collision test, with Demuth
@@ -31,7 +31,7 @@
 //! **Translations.** `--translations` (needs `--articular`) optimises, for every rotation, the
 //! translation of the child bone inside a box of ±`--translation-box` metres per axis of the
 //! parent joint frame (Demuth et al. 2025: joint proximity + congruency cost, no
-//! interpenetration; [`paleomech_engine::rom::translation`]); the articulation rule is judged at
+//! interpenetration; `paleomech_engine::rom::translation`); the articulation rule is judged at
 //! the optimum.
 //!
 //! Output: the CSV `flexion_deg,abduction_deg,rotation_deg,viable` (plus `tx_m,ty_m,tz_m` with
@@ -42,7 +42,7 @@
 //! ranges the map suggests. Beside the whole viable set's extremes (`viable_min_deg`,
 //! `viable_max_deg`, `volume_deg3`, `whole_set_suggested_coordinate_ranges`), `connected_region`
 //! describes the viable region connected to the neutral pose (flood fill over the grid, seeded at
-//! the neutral pose or the viable pose nearest to it; see [`paleomech_engine::rom::map`]): its
+//! the neutral pose or the viable pose nearest to it; see `paleomech_engine::rom::map`): its
 //! seed, pose count, per-axis extremes (also `connected_min_deg`, `connected_max_deg` per axis)
 //! and corrected volume. The suggested coordinate ranges and `--write-ranges` use the connected
 //! region, so scattered viable poses far from neutral do not widen them. `--rrd FILE` writes a Rerun recording of the viable poses as a point
@@ -54,7 +54,7 @@ use std::time::Instant;
 
 use clap::Args;
 use paleomech_engine::model::CoordinateKind;
-use paleomech_engine::rom::joint_setup::CONNECTED_RULE;
+use paleomech_engine::rom::CONNECTED_RULE;
 use paleomech_engine::rom::{
     ArticularOptions, AutoOptions, AxisExtremes, DefaultApplied, JcsMapping, MapOptions, RomGrid,
     RomMap, SuggestedRange, apply_ranges, map_rom, neutral_contacts, no_viable_advice,

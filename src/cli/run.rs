@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use paleomech_engine::ecs::Sim;
-use paleomech_engine::optimize::study::{StudyResults, StudySpec};
+use paleomech_engine::optimize::{StudyResults, StudySpec};
 use paleomech_engine::scene::Scene;
 
 use paleomech_engine::ecs::run_study_in;
@@ -136,10 +136,9 @@ pub fn run(
                 .join(", ")
         );
         if let (Some(v), Some(r)) = (validation.as_mut(), scene.build.reference.as_ref()) {
-            let original =
-                paleomech_engine::optimize::study::run_study(&r.model, spec).map_err(|e| {
-                    CliError::user(format!("the study on the reference {}: {e}", r.label))
-                })?;
+            let original = paleomech_engine::optimize::run_study(&r.model, spec).map_err(|e| {
+                CliError::user(format!("the study on the reference {}: {e}", r.label))
+            })?;
             v.max_load = paleomech_engine::build::compare_max_load(&results, &original);
             for m in &v.max_load {
                 println!(
@@ -155,7 +154,7 @@ pub fn run(
         let bytes =
             serde_json::to_vec_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?;
         write("build_report.json", &bytes)?;
-        print!("{}", paleomech_engine::build::report::summary(&report));
+        print!("{}", paleomech_engine::build::summary(&report));
         println!("wrote {}/build_report.json", out.display());
     }
     if recording

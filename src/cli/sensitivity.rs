@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use std::rc::Rc;
 
 use clap::Args;
-use paleomech_engine::optimize::sensitivity::{SensitivityRow, one_at_a_time};
-use paleomech_engine::optimize::study::run_study;
+use paleomech_engine::optimize::run_study;
+use paleomech_engine::optimize::{SensitivityRow, one_at_a_time};
 use paleomech_engine::scene::{SceneIo, load_scene_with_params};
 
 use super::model_source::default_out;

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use paleomech_engine::optimize::study::StudyResults;
+use paleomech_engine::optimize::StudyResults;
 
 /// `max_load.csv`: one row per combination.
 pub fn combinations_csv(r: &StudyResults) -> String {

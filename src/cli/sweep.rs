@@ -8,14 +8,12 @@ use std::rc::Rc;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use paleomech_engine::scene::param_api::ParamSpec;
+use paleomech_engine::scene::ParamSpec;
 use paleomech_engine::scene::{SceneIo, load_scene_with_params};
-use paleomech_engine::sweep::evaluate::SampleEvaluator;
-use paleomech_engine::sweep::run::{
-    SampleOutcome, run_rows, scene_hash, shard_rows, summarise_sweep,
-};
-use paleomech_engine::sweep::table::{read_samples, write_samples};
+use paleomech_engine::sweep::SampleEvaluator;
 use paleomech_engine::sweep::{Design, Plan};
+use paleomech_engine::sweep::{SampleOutcome, run_rows, scene_hash, shard_rows, summarise_sweep};
+use paleomech_engine::sweep::{read_samples, write_samples};
 use serde_json::{Value, json};
 
 use super::model_source::default_out;

@@ -4,8 +4,8 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
+use paleomech_engine::sweep::SampleOutcome;
 use paleomech_engine::sweep::SobolIndex;
-use paleomech_engine::sweep::run::SampleOutcome;
 
 const FONT: &str = r#"font-family="DejaVu Sans, Arial, sans-serif" font-size="12""#;
 

@@ -3,19 +3,23 @@
 //! properties, and the build log that makes every derived number traceable
 //! (`build_report.json`), with the comparison against a published reference model.
 //!
-//! Pure functions; the scene verbs of [`crate::scene::build_api`] and the CLI commands `fit` and
+//! Pure functions; the scene verbs of `crate::scene::build_api` and the CLI commands `fit` and
 //! `mass` are thin shells over them. Lengths in metres (a mesh is scaled from its declared unit
 //! when loaded), masses in kg, angles in the units each item states.
 
-pub mod articulate;
-pub mod bone_mesh;
-pub mod fit;
-pub mod frame;
-pub mod place_joint;
-pub mod report;
-pub mod segment_mass;
-pub mod select;
-pub mod validation;
+pub(crate) mod articulate;
+pub(crate) mod bone_mesh;
+pub(crate) mod fit;
+pub(crate) mod frame;
+pub(crate) mod place_joint;
+pub(crate) mod report;
+pub(crate) mod segment_mass;
+pub(crate) mod select;
+pub(crate) mod validation;
+
+pub use report::*;
+pub use segment_mass::*;
+pub use validation::*;
 
 pub use articulate::{Spacing, space_joint};
 pub use bone_mesh::BoneMesh;

@@ -36,7 +36,7 @@ pub struct CylinderFit {
     /// Standard uncertainty of the radius.
     pub radius_sigma: f64,
     /// The two unit directions perpendicular to `axis` to which `centre_sigma` and `axis_sigma`
-    /// refer; (perpendicular[0], perpendicular[1], axis) is right-handed.
+    /// refer; (`perpendicular[0]`, `perpendicular[1]`, axis) is right-handed.
     pub perpendicular: [DVec3; 2],
 }
 
@@ -258,7 +258,7 @@ pub fn fit_cylinder(points: &[DVec3]) -> Result<CylinderFit, FitError> {
     })
 }
 
-/// The right-handed frame (perpendicular[0], perpendicular[1], axis) of a fit as a rotation
+/// The right-handed frame (`perpendicular[0]`, `perpendicular[1]`, axis) of a fit as a rotation
 /// matrix (columns), e.g. as the starting frame of a knee ACS.
 pub fn cylinder_frame(fit: &CylinderFit) -> DMat3 {
     DMat3::from_cols(fit.perpendicular[0], fit.perpendicular[1], fit.axis)

@@ -6,18 +6,33 @@
 //! Everything here is pure numerics on `glam` f64 types; lengths are in the unit of the input
 //! mesh unless a function says otherwise (see [`mesh::LengthUnit`]).
 
-pub mod acs;
-pub mod ellipsoid_distance;
-pub mod fit_cylinder;
-pub mod fit_ellipsoid;
-pub mod fit_plane;
-pub mod fit_sphere;
-pub mod least_squares;
-pub mod mesh;
-pub mod mesh_io;
-pub mod obj;
-pub mod ply;
+pub(crate) mod acs;
+pub(crate) mod ellipsoid_distance;
+pub(crate) mod fit_cylinder;
+pub(crate) mod fit_ellipsoid;
+pub(crate) mod fit_plane;
+pub(crate) mod fit_sphere;
+pub(crate) mod least_squares;
+pub(crate) mod mesh;
+pub(crate) mod mesh_io;
+pub(crate) mod obj;
+pub(crate) mod ply;
 mod scalar;
-pub mod selection;
-pub mod stl;
-pub mod vtp;
+pub(crate) mod selection;
+pub(crate) mod stl;
+pub(crate) mod vtp;
+
+pub use acs::*;
+pub use ellipsoid_distance::*;
+pub use fit_cylinder::*;
+pub use fit_ellipsoid::*;
+pub use fit_plane::*;
+pub use fit_sphere::*;
+pub use least_squares::*;
+pub use mesh::*;
+pub use mesh_io::*;
+pub use obj::*;
+pub use ply::*;
+pub use selection::*;
+pub use stl::*;
+pub use vtp::*;

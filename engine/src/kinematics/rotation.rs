@@ -9,7 +9,7 @@ pub fn rotation_about(axis: DVec3, angle: f64) -> DMat3 {
     DMat3::from_axis_angle(axis, angle)
 }
 
-/// Skew-symmetric matrix [a]× with [a]×·v = a × v.
+/// Skew-symmetric matrix `[a]×` with `[a]×`·v = a × v.
 pub fn skew(a: DVec3) -> DMat3 {
     DMat3::from_cols(
         DVec3::new(0.0, a.z, -a.y),

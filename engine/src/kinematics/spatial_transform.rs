@@ -148,7 +148,7 @@ impl SpatialTransform {
         }
     }
 
-    /// ∂X_FM/∂q_k (analytic: dR(s,a)/ds = [a]×·R(s,a), chained through the three rotations).
+    /// ∂X_FM/∂q_k (analytic: dR(s,a)/ds = `[a]×`·R(s,a), chained through the three rotations).
     pub fn partial(&self, q: &[f64], k: usize) -> AffineDerivative {
         let rot: Vec<DMat3> = self
             .rotations

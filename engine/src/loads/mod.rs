@@ -13,7 +13,9 @@
 //!
 //! [`KinematicTree::pose_partials`]: crate::kinematics::forward::KinematicTree::pose_partials
 
-pub mod balance;
+pub(crate) mod balance;
+
+pub use balance::*;
 
 use glam::{DAffine3, DVec3};
 

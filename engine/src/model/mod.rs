@@ -4,9 +4,11 @@
 //!
 //! Units: SI (kg, m, kg·m², radians) everywhere inside the model.
 
-pub mod muscle;
-pub mod validate;
-pub mod wrap_shape;
+pub(crate) mod muscle;
+pub(crate) mod validate;
+pub(crate) mod wrap_shape;
+
+pub use validate::*;
 
 use glam::{DAffine3, DMat3, DVec3};
 use serde::{Deserialize, Serialize};

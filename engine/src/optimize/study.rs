@@ -277,7 +277,7 @@ pub struct PreparedPosture {
 }
 
 /// The study drivers run the combinations as ticks of the ECS schedule (see
-/// [`crate::ecs::study_system`]): `run_study(model, spec)` runs every posture × variant on a fresh
+/// `crate::ecs::study_system`): `run_study(model, spec)` runs every posture × variant on a fresh
 /// simulation; `combination_problem(model, spec, posture, variant)` returns one combination's
 /// static problem and solved coordinates (rad or m, model order), for comparisons with other
 /// tools (e.g. OpenSim's StaticOptimization at a sub-maximal load).

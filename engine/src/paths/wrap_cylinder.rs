@@ -208,7 +208,7 @@ fn spiral_points(sp: &Spiral, length: f64) -> Vec<DVec3> {
 /// the path has more than one PathWrap (`!singleWrap`, checked in `_make_spiral_path`): pass
 /// `false` for a path whose only wrap object is this cylinder (this reproduces the oracles to
 /// 1e-15), `true` otherwise. OpenSim slides r1 and r2 along the axis until both segments are
-/// within 0.1° of tangent to the spiral ([`refine_tangent_heights`], a literal port including
+/// within 0.1° of tangent to the spiral (`refine_tangent_heights`, a literal port including
 /// OpenSim 4.6's in-place r1 when it samples the point for r2; without that detail the port
 /// stopped elsewhere in the band, and Rajagopal gastrocnemius moment arms differed from
 /// OpenSim's by up to 4.0e-5 m).

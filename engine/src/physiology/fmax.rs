@@ -556,7 +556,7 @@ pub struct DataDrivenAverage {
 /// Bishop et al. (2021) average of extant (m*, ℓ*) points of one homologue: the mean of (1) the
 /// arithmetic mean and (2) the centre of the largest circle inscribed in an alpha shape of the
 /// data (α chosen by `alpha`, inscribed circle to within `precision` in (m*, ℓ*) units). The
-/// points are used untransformed, as plotted in the paper's Fig. 7 ([UNCERTAIN] whether the
+/// points are used untransformed, as plotted in the paper's Fig. 7 (uncertain: whether the
 /// authors' MATLAB code log-transforms or rescales them, and which α it uses; docs/algorithms.md §G).
 pub fn data_driven_average(
     homologue: &str,

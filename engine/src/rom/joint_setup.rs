@@ -287,7 +287,7 @@ fn joint_bones(
 }
 
 /// The map a caller gets without explicit options (none of ignore_within, articular,
-/// translations; [`super::auto`]): when the bones of `joint` do not touch at the neutral pose,
+/// translations; `super::auto`): when the bones of `joint` do not touch at the neutral pose,
 /// the whole meshes' interpenetration test as [`prepare_joint`] with no options; when they
 /// touch, the neutral contact zone left out of the collision test and Demuth et al.'s
 /// articulation rule on the child's vertices at the start of that zone.

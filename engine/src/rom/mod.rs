@@ -1,21 +1,21 @@
 //! Joint range of motion (step 3 of Bishop, Cuff & Hutchinson 2021, "Assessing joint
-//! mobility"; docs/algorithms.md §D): manual per-coordinate limits ([`manual`]) and automated,
-//! collision-based ROM maps after Manafzadeh & Padian 2018 ([`grid`], [`viability`], [`map`]):
+//! mobility"; docs/algorithms.md §D): manual per-coordinate limits (`manual`) and automated,
+//! collision-based ROM maps after Manafzadeh & Padian 2018 (`grid`, `viability`, `map`):
 //! every z–y′–x″ rotation of a grid is classified as osteologically viable when the bone meshes
 //! do not interpenetrate and the joint stays articulated, optionally after optimising the joint
-//! translation per pose (Demuth et al. 2025; [`translation`]).
+//! translation per pose (Demuth et al. 2025; `translation`).
 //!
 //! Angles: degrees in grids, maps and CSV output; radians in rotation matrices and coordinate
 //! ranges. Lengths: the unit of the meshes (metres for OpenSim geometry).
 
-pub mod auto;
-pub mod collide;
-pub mod grid;
-pub mod joint_setup;
-pub mod manual;
-pub mod map;
-pub mod translation;
-pub mod viability;
+pub(crate) mod auto;
+pub(crate) mod collide;
+pub(crate) mod grid;
+pub(crate) mod joint_setup;
+pub(crate) mod manual;
+pub(crate) mod map;
+pub(crate) mod translation;
+pub(crate) mod viability;
 
 #[cfg(test)]
 mod auto_tests;
@@ -23,6 +23,10 @@ mod auto_tests;
 mod region_tests;
 #[cfg(test)]
 mod tests;
+
+pub use collide::*;
+pub use joint_setup::*;
+pub use map::*;
 
 pub use auto::{
     AutoArticulation, AutoOptions, DefaultApplied, NeutralContact, neutral_contact, prepare_default,
@@ -130,7 +134,7 @@ pub enum RomError {
         poses: usize,
     },
     /// The default articulation does not apply: the bones touch too far from the joint centre
-    /// (see [`auto`]).
+    /// (see `auto`).
     #[error(
         "the bones touch at the neutral pose ({contact_pairs} triangle pairs, {nearest:.4}-{farthest:.4} m from the joint centre), over more than half of the child bone (which reaches {extent:.4} m from the centre), so they overlap as wholes rather than at cartilage-free articular surfaces and the default articulation does not apply: check the joint frames and the meshes' placement, or set ignore_within, articular and translations explicitly"
     )]

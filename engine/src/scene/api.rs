@@ -34,11 +34,11 @@ pub struct SceneBuilder {
     /// The scene folder: every asset path is relative to it and may not leave it.
     pub dir: PathBuf,
     pub model: Model,
-    /// The maximal-load study being declared (see [`super::study_api`]).
+    /// The maximal-load study being declared (see `super::study_api`).
     pub study: super::study_api::StudyDraft,
-    /// What the build verbs derived (see [`super::build_api`]).
+    /// What the build verbs derived (see `super::build_api`).
     pub build: crate::build::BuildLog,
-    /// The parameters the script declared (see [`super::param_api`]).
+    /// The parameters the script declared (see `super::param_api`).
     pub params: Vec<super::param_api::ParamSpec>,
     /// Values replacing the nominal ones of named parameters.
     pub param_overrides: std::collections::BTreeMap<String, f64>,

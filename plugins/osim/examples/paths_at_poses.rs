@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::paths::{PathModel, WrapHistory};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();

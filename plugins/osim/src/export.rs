@@ -11,13 +11,13 @@
 use std::fmt::Write as _;
 
 use glam::DVec3;
-use paleomech_engine::kinematics::functions::{CoordinateFunction, PiecewiseKind};
-use paleomech_engine::kinematics::joint::JointType;
-use paleomech_engine::kinematics::spatial_transform::TransformAxis;
+use paleomech_engine::kinematics::JointType;
+use paleomech_engine::kinematics::TransformAxis;
+use paleomech_engine::kinematics::{CoordinateFunction, PiecewiseKind};
 use paleomech_engine::model::{
     Body, GROUND, Joint, MeshRef, Model, Muscle, Offset, PathPointKind, WrapShape, WrapSurface,
 };
-use paleomech_engine::paths::wrap::{Axis, EllipsoidMethod, WrapSide};
+use paleomech_engine::paths::{Axis, EllipsoidMethod, WrapSide};
 
 /// Escapes text for XML content and attribute values.
 fn esc(s: &str) -> String {

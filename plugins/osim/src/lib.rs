@@ -2,7 +2,7 @@
 //! [`Model`](paleomech_engine::model::Model), export models back as OpenSim 4.6 documents, and read
 //! and write `.mot`/`.sto` motions.
 //!
-//! Imported models use [`WrapMode::OpenSim`](paleomech_engine::paths::wrap::WrapMode) so that
+//! Imported models use [`WrapMode::OpenSim`](paleomech_engine::paths::WrapMode) so that
 //! path lengths and moment arms reproduce OpenSim's.
 
 pub mod error;

@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use paleomech_engine::model::{Model, WrapShape};
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::paths::{PathModel, WrapHistory};
 use paleomech_osim::import_osim;
 use serde_json::Value;
 

@@ -298,10 +298,7 @@ fn a_function_of_zero_coordinates_must_be_constant() {
             .chain(j.transform.translations.iter())
             .any(|a| {
                 a.terms.iter().any(|t| {
-                    t.function
-                        == paleomech_engine::kinematics::functions::CoordinateFunction::Constant(
-                            0.5,
-                        )
+                    t.function == paleomech_engine::kinematics::CoordinateFunction::Constant(0.5)
                 })
             })
     }));

@@ -6,12 +6,12 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
-use paleomech_engine::geometry::mesh_io::read_mesh;
-use paleomech_engine::kinematics::functions::CoordinateFunction;
-use paleomech_engine::kinematics::joint::JointType;
-use paleomech_engine::model::validate::build_tree;
+use paleomech_engine::geometry::read_mesh;
+use paleomech_engine::kinematics::CoordinateFunction;
+use paleomech_engine::kinematics::JointType;
+use paleomech_engine::model::build_tree;
 use paleomech_engine::model::{CoordinateKind, PathPointKind, WrapShape};
-use paleomech_engine::paths::wrap::{Axis, EllipsoidMethod, WrapMode, WrapSide};
+use paleomech_engine::paths::{Axis, EllipsoidMethod, WrapMode, WrapSide};
 use paleomech_osim::{WarningKind, describe_import, import_osim};
 
 fn repo(p: &str) -> PathBuf {

@@ -1,8 +1,8 @@
 //! Building a [`Model`] at coordinates `q` as one rapier multibody (see the crate docs).
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
-use paleomech_engine::kinematics::forward::KinematicTree;
-use paleomech_engine::model::validate::build_tree;
+use paleomech_engine::kinematics::KinematicTree;
+use paleomech_engine::model::build_tree;
 use paleomech_engine::model::{Body, Model};
 use rapier3d_f64::dynamics::{
     GenericJointBuilder, JointAxesMask, JointAxis, RigidBodyBuilder, RigidBodyHandle,

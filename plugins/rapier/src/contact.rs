@@ -20,7 +20,7 @@
 //! (normal) force.
 
 use glam::DVec3;
-use paleomech_engine::geometry::mesh_io::read_mesh;
+use paleomech_engine::geometry::read_mesh;
 use paleomech_engine::model::Model;
 use rapier3d_f64::dynamics::{RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups};

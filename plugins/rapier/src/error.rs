@@ -2,9 +2,9 @@
 
 use std::path::PathBuf;
 
-use paleomech_engine::geometry::mesh_io::MeshIoError;
-use paleomech_engine::kinematics::forward::TreeError;
-use paleomech_engine::paths::path::PathError;
+use paleomech_engine::geometry::MeshIoError;
+use paleomech_engine::kinematics::TreeError;
+use paleomech_engine::paths::PathError;
 
 /// Why a model could not be turned into a rapier multibody or replayed.
 #[derive(Debug, thiserror::Error)]

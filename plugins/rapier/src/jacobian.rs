@@ -2,8 +2,8 @@
 //! coupler-dependent coordinates frozen.
 
 use glam::{DAffine3, DMat3, DVec3};
-use paleomech_engine::kinematics::forward::KinematicTree;
-use paleomech_engine::kinematics::spatial_transform::AffineDerivative;
+use paleomech_engine::kinematics::AffineDerivative;
+use paleomech_engine::kinematics::KinematicTree;
 
 /// Skew part of a 3×3 matrix as a vector: vee(W) with W·v = w×v.
 pub(crate) fn vee(m: DMat3) -> DVec3 {

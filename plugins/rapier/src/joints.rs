@@ -3,7 +3,7 @@
 //! two-rotation joint (see the crate docs).
 
 use glam::DVec3;
-use paleomech_engine::kinematics::forward::KinematicTree;
+use paleomech_engine::kinematics::KinematicTree;
 use paleomech_engine::model::Body;
 use rapier3d_f64::dynamics::{
     GenericJointBuilder, JointAxesMask, JointAxis, MultibodyJointHandle, RigidBodyHandle,

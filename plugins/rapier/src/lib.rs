@@ -111,7 +111,7 @@
 //! kinematic Jacobian, so accelerations are reported per model coordinate (rad/s² or m/s²).
 
 #[cfg(doc)]
-use paleomech_engine::kinematics::forward::KinematicTree;
+use paleomech_engine::kinematics::KinematicTree;
 #[cfg(doc)]
 use paleomech_engine::model::Model;
 #[cfg(doc)]

@@ -2,13 +2,13 @@
 //! replay (muscles, reserves, GRF, gravity) and the generalised forces they exert.
 
 use glam::{DAffine3, DVec3};
-use paleomech_engine::kinematics::forward::KinematicTree;
+use paleomech_engine::kinematics::KinematicTree;
 use paleomech_engine::loads::gravity_generalised;
 use paleomech_engine::model::Model;
 use paleomech_engine::optimize::StaticProblem;
-use paleomech_engine::optimize::static_opt::StaticSolution;
-use paleomech_engine::optimize::study::StudySpec;
-use paleomech_engine::paths::path::{MusclePathResult, PathModel, WrapHistory};
+use paleomech_engine::optimize::StaticSolution;
+use paleomech_engine::optimize::StudySpec;
+use paleomech_engine::paths::{MusclePathResult, PathModel, WrapHistory};
 use rapier3d_f64::na::{DMatrix, DVector};
 
 use crate::build::RapierModel;
@@ -102,7 +102,7 @@ pub struct HeldActuation {
 
 impl HeldActuation {
     /// The actuation of a static-optimisation `solution` of `problem` (from
-    /// [`paleomech_engine::optimize::study::combination_problem`] on `spec`).
+    /// [`paleomech_engine::optimize::combination_problem`] on `spec`).
     pub fn from_solution(
         model: &Model,
         spec: &StudySpec,
@@ -207,7 +207,7 @@ pub fn moving_point_generalised_forces(
     q: &[f64],
 ) -> Vec<f64> {
     use paleomech_engine::model::PathPointKind;
-    use paleomech_engine::paths::path::PointSource;
+    use paleomech_engine::paths::PointSource;
     let mut out = vec![0.0; q.len()];
     for ((muscle, r), &f) in model.muscles.iter().zip(results).zip(forces) {
         if f == 0.0 {
@@ -221,7 +221,7 @@ pub fn moving_point_generalised_forces(
             else {
                 continue;
             };
-            let toward = |other: Option<&paleomech_engine::paths::path::CurrentPoint>| {
+            let toward = |other: Option<&paleomech_engine::paths::CurrentPoint>| {
                 other
                     .map(|o| (o.position - point.position).normalize_or_zero())
                     .unwrap_or(DVec3::ZERO)

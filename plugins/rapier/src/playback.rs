@@ -27,7 +27,7 @@
 
 use glam::{DAffine3, DVec3};
 use paleomech_engine::model::Model;
-use paleomech_engine::model::validate::build_tree;
+use paleomech_engine::model::build_tree;
 use rapier3d_f64::dynamics::{RigidBodyBuilder, RigidBodyHandle};
 use rapier3d_f64::pipeline::PhysicsWorld;
 

@@ -4,7 +4,7 @@
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
-use paleomech_engine::ecs::components::{CompiledPaths, KinematicState, ModelResource};
+use paleomech_engine::ecs::{CompiledPaths, KinematicState, ModelResource};
 use paleomech_engine::ecs::{LoadCase, MechanicsSystems, Plugin, Sim, StaticOptimisationResult};
 
 use crate::{BuildOptions, HeldActuation, Replay, replay};

@@ -1,7 +1,7 @@
 //! Initial accelerations from rest and short forward replays with the actuation held.
 
 use paleomech_engine::model::{CoordinateKind, Model};
-use paleomech_engine::paths::path::PathModel;
+use paleomech_engine::paths::PathModel;
 
 use crate::build::{BuildOptions, RapierModel};
 use crate::error::RapierError;

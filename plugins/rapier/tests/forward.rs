@@ -4,10 +4,10 @@ use std::path::Path;
 
 use glam::DVec3;
 use paleomech_engine::model::Model;
-use paleomech_engine::optimize::max_load::max_load;
-use paleomech_engine::optimize::static_opt::{StaticOptOptions, solve_static};
-use paleomech_engine::optimize::study::{StudySpec, combination_problem};
-use paleomech_engine::paths::path::PathModel;
+use paleomech_engine::optimize::max_load;
+use paleomech_engine::optimize::{StaticOptOptions, solve_static};
+use paleomech_engine::optimize::{StudySpec, combination_problem};
+use paleomech_engine::paths::PathModel;
 use paleomech_engine::scene::{load_scene, load_scene_source};
 use paleomech_rapier::{
     BuildOptions, HeldActuation, JointMapping, RapierModel, generalised_forces,
@@ -228,7 +228,7 @@ fn static_optimisation_at_80_percent_is_an_equilibrium_and_a_dropped_muscle_is_n
 #[test]
 fn plugin_replays_the_ticks_static_optimisation() {
     use paleomech_engine::ecs::{LoadCase, Sim};
-    use paleomech_engine::optimize::study::run_study;
+    use paleomech_engine::optimize::run_study;
     use paleomech_rapier::{ForwardDynamics, ForwardDynamicsPlugin};
 
     let (model, spec) = minimal_study();
@@ -289,10 +289,7 @@ fn ostrich_replay_loads_balance_every_unlocked_coordinate() {
         }
     }
     let k = model.coordinate_index("R_knee_angle").unwrap();
-    let results = paths.evaluate(
-        &q,
-        &mut paleomech_engine::paths::path::WrapHistory::new(&paths),
-    );
+    let results = paths.evaluate(&q, &mut paleomech_engine::paths::WrapHistory::new(&paths));
     let poses = paths.tree().poses(&q);
     let moving = paleomech_rapier::moving_point_generalised_forces(
         &model,

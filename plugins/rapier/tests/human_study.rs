@@ -6,10 +6,10 @@
 //! variants, and the strongest muscle switched off is not.
 
 use paleomech_engine::model::Model;
-use paleomech_engine::optimize::max_load::max_load;
-use paleomech_engine::optimize::static_opt::{StaticOptOptions, solve_static};
-use paleomech_engine::optimize::study::{StudySpec, combination_problem};
-use paleomech_engine::paths::path::PathModel;
+use paleomech_engine::optimize::max_load;
+use paleomech_engine::optimize::{StaticOptOptions, solve_static};
+use paleomech_engine::optimize::{StudySpec, combination_problem};
+use paleomech_engine::paths::PathModel;
 use paleomech_rapier::{
     BuildOptions, HeldActuation, JointMapping, RapierModel, generalised_forces,
     initial_accelerations, replay,

@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use glam::{DAffine3, DVec3};
-use paleomech_engine::geometry::mesh_io::{MeshIoError, read_mesh};
+use paleomech_engine::geometry::{MeshIoError, read_mesh};
 use paleomech_engine::model::{MeshRef, WrapShape};
 
 /// A triangle mesh in metres, in the frame of its body (or wrap surface).
@@ -177,7 +177,7 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use glam::DMat3;
-    use paleomech_engine::paths::wrap::{WrapCylinder, WrapEllipsoid, WrapSphere, WrapTorus};
+    use paleomech_engine::paths::{WrapCylinder, WrapEllipsoid, WrapSphere, WrapTorus};
 
     #[test]
     fn wrap_meshes_lie_on_their_surfaces() {

@@ -1,5 +1,5 @@
 //! Rerun recordings of Paleomech simulations: a [`RerunPlugin`] that, in the
-//! [`MechanicsSystems::Record`] set of every tick, streams the model to a Rerun viewer or saves it
+//! [`MechanicsSystems::Record`](paleomech_engine::ecs::MechanicsSystems::Record) set of every tick, streams the model to a Rerun viewer or saves it
 //! as an `.rrd` file.
 //!
 //! # What is recorded (entity paths)
@@ -21,7 +21,7 @@
 //! | `legend/activation` | `TextDocument` | static |
 //! | `world/<body>/build/…` | fitted vertices, primitives and frames of the build steps ([`build`]) | static, when `paleomech run` builds |
 //!
-//! Timelines: `tick` (sequence, the [`Tick`] resource), `load_factor_milli` (λ × 1000, see
+//! Timelines: `tick` (sequence, the `Tick` resource), `load_factor_milli` (λ × 1000, see
 //! [`record_load_factor`]) and one per swept coordinate (see [`sweep_timeline`]).
 //!
 //! All engine values are f64 glam 0.33; they cross into Rerun as `[f32; 3]` arrays

@@ -118,9 +118,7 @@ pub(crate) fn fmt2(x: Option<f64>) -> String {
 pub(crate) mod test_util {
     use std::collections::BTreeMap;
 
-    use paleomech_engine::optimize::study::{
-        Combination, ExtensorActivation, ModelSummary, StudyResults,
-    };
+    use paleomech_engine::optimize::{Combination, ExtensorActivation, ModelSummary, StudyResults};
 
     /// One test row: posture, variant, λ* (BW), speed (m/s), mean extensor activation
     /// [hip, knee, ankle].

@@ -11,9 +11,9 @@ use std::fmt::Write as _;
 use glam::{DVec2, DVec3};
 use paleomech_engine::loads::whole_body_com;
 use paleomech_engine::model::Model;
-use paleomech_engine::model::validate::build_tree;
-use paleomech_engine::optimize::study::{StudyResults, StudySpec};
-use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::model::build_tree;
+use paleomech_engine::optimize::{StudyResults, StudySpec};
+use paleomech_engine::paths::{PathModel, WrapHistory};
 
 use super::{activation_colour, activation_colour_bar, fmt2, xml};
 

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use paleomech_engine::optimize::study::StudyResults;
+use paleomech_engine::optimize::StudyResults;
 
 use super::bars::{
     Bar, Group, Plot, comparison_notes, grouped_bars, legend_and_notes, one_bw_line, paper_bands,

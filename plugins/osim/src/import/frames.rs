@@ -2,7 +2,7 @@
 //! their resolution to a body and a pose in it.
 
 use super::*;
-use paleomech_engine::kinematics::rotation::body_fixed_xyz_angles;
+use paleomech_engine::kinematics::body_fixed_xyz_angles;
 
 /// Collapses `.` and `..` in an absolute component path.
 pub(super) fn normalise(path: &str) -> String {

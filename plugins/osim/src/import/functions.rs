@@ -3,9 +3,7 @@
 //! reads as SimmSpline), PiecewiseLinearFunction, PiecewiseConstantFunction and
 //! MultiplierFunction around any of them; and the value of a function of zero coordinates.
 
-use paleomech_engine::kinematics::functions::{
-    CoordinateFunction, Piecewise, PiecewiseKind, SimmSpline,
-};
+use paleomech_engine::kinematics::{CoordinateFunction, Piecewise, PiecewiseKind, SimmSpline};
 use roxmltree::Node;
 
 use crate::error::OsimError;

@@ -4,7 +4,7 @@
 use super::frames::compose;
 use super::functions::{constant_value, find_function, is_function_tag, parse_function};
 use super::*;
-use paleomech_engine::kinematics::rotation::body_fixed_xyz_angles;
+use paleomech_engine::kinematics::body_fixed_xyz_angles;
 
 /// Motion-related joint tags.
 const JOINT_HANDLED: &[&str] = &[

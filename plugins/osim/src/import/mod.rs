@@ -11,15 +11,15 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use glam::{DMat3, DVec3};
-use paleomech_engine::kinematics::functions::CoordinateFunction;
-use paleomech_engine::kinematics::joint::JointType;
-use paleomech_engine::kinematics::spatial_transform::{AxisTerm, SpatialTransform, TransformAxis};
+use paleomech_engine::kinematics::CoordinateFunction;
+use paleomech_engine::kinematics::JointType;
+use paleomech_engine::kinematics::{AxisTerm, SpatialTransform, TransformAxis};
 use paleomech_engine::model::{
     Body, Coordinate, CoordinateActuator, CoordinateKind, Coupler, GROUND, Joint, MeshRef,
     MeshUnits, Model, MovingComponent, Muscle, Offset, PathPoint, PathPointKind, PathWrap,
     Provenance, SourcePos, WrapShape, WrapSurface,
 };
-use paleomech_engine::paths::wrap::{
+use paleomech_engine::paths::{
     EllipsoidMethod, WrapCylinder, WrapEllipsoid, WrapMode, WrapSide, WrapSphere, WrapTorus,
 };
 use roxmltree::{Document, Node};

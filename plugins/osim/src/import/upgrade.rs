@@ -17,7 +17,7 @@
 //! - `<ActuatorSet>` becomes `<ForceSet>`; `<connectors>` (4.0 pre-releases, 30500–30515) become
 //!   `socket_*` elements.
 //!
-//! Every emitted element carries its line in the original file ([`LINE_ATTR`]), so messages
+//! Every emitted element carries its line in the original file (`LINE_ATTR`), so messages
 //! point into the file as written. The result is XML text that the importer then parses.
 
 use std::fmt::Write as _;

@@ -1,7 +1,7 @@
 //! Closed forms shared by the rapier plugin's integration tests.
 
 use glam::{DMat3, DVec3};
-use paleomech_engine::kinematics::forward::KinematicTree;
+use paleomech_engine::kinematics::KinematicTree;
 use paleomech_engine::model::Model;
 
 /// Skew part of a 3×3 matrix as a vector: vee(W) with W·v = w×v.

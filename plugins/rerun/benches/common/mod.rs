@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use bevy_ecs::prelude::*;
 use glam::{DMat3, DVec3};
 use paleomech_engine::ecs::{MechanicsSystems, Sim, Tick};
-use paleomech_engine::kinematics::joint::JointType;
+use paleomech_engine::kinematics::JointType;
 use paleomech_engine::model::{
     Body, Coordinate, CoordinateKind, Joint, MeshRef, MeshUnits, Model, Offset,
 };
