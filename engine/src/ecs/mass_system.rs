@@ -14,7 +14,7 @@ use crate::mass::cavity::{combine, subtract_cavities};
 use crate::mass::hoops::HoopStack;
 use crate::mass::trimesh::{MassProperties, mass_properties, parallel_axis};
 
-use super::components::{Body, GlobalPose, Ground, Tick};
+use super::components::{Body, GlobalPose, Ground, Kinematics, ModelResource, Tick};
 
 /// The closed solid of one tissue volume or cavity, in the body frame (m).
 #[derive(Debug, Clone, PartialEq)]
@@ -232,14 +232,45 @@ pub fn whole_body_from_placed(parts: &[PlacedMass]) -> Option<WholeBody> {
 
 /// Recomputes [`SegmentMass`] for every body whose [`SegmentTissues`] were added or changed
 /// since this system last ran (change detection); unchanged segments are left alone.
+///
+/// The model keeps one source of body mass: a segment computed without error also replaces the
+/// body's mass (kg), COM (m) and inertia (kg·m², body frame) in its [`Body`] component and in
+/// the [`ModelResource`], which the loads, the balance and the study read. The change takes
+/// effect from the next stage that reads the model (the loads of this tick, the posture of the
+/// next). A failed segment leaves the declared values and is reported in [`MassIssues`].
 pub fn segment_mass_system(
     tick: Option<Res<Tick>>,
-    mut segments: Query<(&SegmentTissues, &mut SegmentMass), Changed<SegmentTissues>>,
+    kinematics: Option<Res<Kinematics>>,
+    mut model: Option<ResMut<ModelResource>>,
+    mut segments: Query<
+        (Entity, &SegmentTissues, &mut SegmentMass, Option<&mut Body>),
+        Changed<SegmentTissues>,
+    >,
 ) {
     let now = tick.map(|t| t.0).unwrap_or(0);
-    for (tissues, mut out) in &mut segments {
+    for (entity, tissues, mut out, body) in &mut segments {
+        let properties = segment_mass_properties(tissues);
+        if let Ok(p) = &properties {
+            if let Some(mut body) = body {
+                body.0.mass = p.mass;
+                body.0.com = p.com;
+                body.0.inertia = p.inertia_about_com;
+            }
+            // Tree index 0 is ground; model body i is tree index i + 1.
+            let index = kinematics
+                .as_ref()
+                .and_then(|k| k.bodies.iter().position(|e| *e == entity))
+                .and_then(|tree| tree.checked_sub(1));
+            if let (Some(i), Some(model)) = (index, model.as_mut())
+                && let Some(b) = model.0.bodies.get_mut(i)
+            {
+                b.mass = p.mass;
+                b.com = p.com;
+                b.inertia = p.inertia_about_com;
+            }
+        }
         *out = SegmentMass {
-            properties: segment_mass_properties(tissues),
+            properties,
             computed_at_tick: now,
         };
     }
@@ -584,9 +615,8 @@ mod tests {
 
     /// Through `Sim`: the mass stage is in the schedule after kinematics, so the whole-body COM
     /// follows the coordinates.
-    #[test]
-    fn sim_schedule_runs_the_mass_stage_after_kinematics() {
-        use crate::ecs::Sim;
+    /// A one-link pendulum (1 kg at 0.2 m below a pin on ground, q = 0.5 rad).
+    fn pendulum() -> crate::model::Model {
         use crate::kinematics::joint::JointType;
         use crate::model::{Coordinate, CoordinateKind, Joint, Model, Offset};
         let link = |name: &str| model::Body {
@@ -597,7 +627,7 @@ mod tests {
             meshes: vec![],
             declared_at: None,
         };
-        let model = Model {
+        Model {
             name: "pendulum".into(),
             bodies: vec![link("upper")],
             joints: vec![Joint {
@@ -621,12 +651,65 @@ mod tests {
                 declared_at: None,
             }],
             ..Default::default()
-        };
-        let mut sim = Sim::from_model(model).unwrap();
+        }
+    }
+
+    /// In the full schedule the whole-body COM is computed after forward kinematics, so it
+    /// follows the coordinates.
+    #[test]
+    fn sim_schedule_runs_the_mass_stage_after_kinematics() {
+        let mut sim = crate::ecs::Sim::from_model(pendulum()).unwrap();
         sim.tick();
         let w = *sim.world.resource::<WholeBody>();
         let expected = DVec3::new(0.2 * 0.5f64.sin(), -0.2 * 0.5f64.cos(), 0.0);
         assert!((w.com - expected).length() < 1e-14, "{}", w.com);
         assert_eq!(w.mass, 1.0);
+    }
+
+    /// One source of body mass: tissues on a body replace its declared mass in the model the
+    /// loads read, so the body weight of the loads and the gravity moment follow the tissues
+    /// (closed form: a 0.1 × 0.4 × 0.1 m box of 1000 kg/m³ hanging from the pin, 4 kg at 0.2 m).
+    #[test]
+    fn tissues_replace_the_declared_mass_in_the_loads() {
+        use crate::ecs::{GeneralisedLoads, LoadCase, Sim};
+        let mut sim = Sim::from_model(pendulum()).unwrap();
+        let upper = sim.world.resource::<Kinematics>().bodies[1];
+        let shape = box_mesh(DVec3::new(-0.05, -0.4, -0.05), DVec3::new(0.05, 0.0, 0.05));
+        sim.world.entity_mut(upper).insert(SegmentTissues {
+            tissues: vec![Tissue {
+                name: "block".into(),
+                shape,
+                density: 1000.0,
+            }],
+            cavities: vec![],
+        });
+        let g = 9.81;
+        sim.world.insert_resource(LoadCase {
+            contact_body: 1,
+            contact_point: DVec3::ZERO,
+            load_factor: 0.0,
+            gravity: g,
+            reserves: vec![],
+            fmax: None,
+        });
+        sim.tick();
+        let mass = 0.1 * 0.4 * 0.1 * 1000.0;
+        let declared = &sim.world.resource::<ModelResource>().0.bodies[0];
+        assert!(rel(declared.mass, mass) < 1e-12, "{}", declared.mass);
+        assert!((declared.com - DVec3::new(0.0, -0.2, 0.0)).length() < 1e-14);
+        let loads = sim.world.resource::<GeneralisedLoads>();
+        assert!(
+            rel(loads.body_weight, mass * g) < 1e-12,
+            "{}",
+            loads.body_weight
+        );
+        // Gravity's generalised force about the pin: −m g · 0.2 · sin q.
+        let expected = -mass * g * 0.2 * 0.5f64.sin();
+        assert!(
+            rel(loads.gravity[0], expected) < 1e-12,
+            "{}",
+            loads.gravity[0]
+        );
+        assert!(rel(sim.world.resource::<WholeBody>().mass, mass) < 1e-12);
     }
 }

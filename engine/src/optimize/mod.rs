@@ -9,6 +9,7 @@
 
 pub(crate) mod max_load;
 pub(crate) mod problem;
+pub(crate) mod results;
 pub(crate) mod sensitivity;
 pub(crate) mod speed;
 pub(crate) mod static_opt;
