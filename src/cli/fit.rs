@@ -63,14 +63,7 @@ pub struct FitArgs {
 /// Runs `paleomech fit`.
 pub fn fit(args: &FitArgs) -> Result<(), CliError> {
     let (value, text) = fit_report(args)?;
-    if args.json {
-        let s =
-            serde_json::to_string_pretty(&value).map_err(|e| CliError::Internal(e.to_string()))?;
-        println!("{s}");
-    } else {
-        print!("{text}");
-    }
-    Ok(())
+    super::print_report(&value, &text, args.json)
 }
 
 /// A vertex selection as given by `--region`.

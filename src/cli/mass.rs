@@ -46,14 +46,7 @@ pub struct MassArgs {
 /// Runs `paleomech mass`.
 pub fn mass(args: &MassArgs) -> Result<(), CliError> {
     let (value, text) = mass_report(args)?;
-    if args.json {
-        let s =
-            serde_json::to_string_pretty(&value).map_err(|e| CliError::Internal(e.to_string()))?;
-        println!("{s}");
-    } else {
-        print!("{text}");
-    }
-    Ok(())
+    super::print_report(&value, &text, args.json)
 }
 
 fn arr(v: DVec3) -> Value {

@@ -145,6 +145,22 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
+/// Prints a command's report: `value` as pretty JSON when `json`, else the table `text`.
+pub(crate) fn print_report(
+    value: &serde_json::Value,
+    text: &str,
+    json: bool,
+) -> Result<(), CliError> {
+    if json {
+        let s =
+            serde_json::to_string_pretty(value).map_err(|e| CliError::Internal(e.to_string()))?;
+        println!("{s}");
+    } else {
+        print!("{text}");
+    }
+    Ok(())
+}
+
 /// Loads a scene, turning its problems into a user error with the script positions.
 pub(crate) fn load_scene(
     path: &std::path::Path,

@@ -1,16 +1,14 @@
 //! `max_load.svg`: λ* per posture × strength variant (the paper's Fig. 10A), with the speeds and
 //! the paper's reported values.
 
-use std::fmt::Write as _;
-
 use paleomech_engine::optimize::StudyResults;
 
 use super::bars::{
     Bar, Group, Plot, comparison_notes, grouped_bars, legend_and_notes, one_bw_line, paper_bands,
     paper_markers,
 };
-use super::paper_values::{PaperValue, Relation};
-use super::{VARIANT_COLOURS, fmt2, unique, xml};
+use super::paper_values::PaperValue;
+use super::{StudyGrid, VARIANT_COLOURS, fmt2, svg_open};
 
 /// The grouped bar chart of λ* (max vertical GRF, BW) per posture (groups) and variant (bars).
 ///
@@ -20,39 +18,17 @@ use super::{VARIANT_COLOURS, fmt2, unique, xml};
 /// the paper's values are black markers ("paper 3.4", "paper < 1"), its ranges shaded bands.
 /// Output: a standalone SVG document.
 pub fn max_load_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> String {
-    let postures = unique(r.combinations.iter().map(|c| c.posture.as_str()));
-    let variants = unique(r.combinations.iter().map(|c| c.variant.as_str()));
-    let find = |p: &str, v: &str| {
-        r.combinations
-            .iter()
-            .find(|c| c.posture == p && c.variant == v)
-    };
-    let paper_top = paper
-        .iter()
-        .map(|p| match p.relation {
-            Relation::Equal(v) | Relation::Above(v) | Relation::Below(v) => v,
-            Relation::Range(_, hi) => hi,
-            _ => 0.0,
-        })
-        .fold(0.0_f64, f64::max);
-    let highest = r
-        .combinations
-        .iter()
-        .filter_map(|c| c.max_vertical_grf_bw)
-        .filter(|v| v.is_finite())
-        .fold(paper_top, f64::max);
+    let grid = StudyGrid::new(r);
+    let (postures, variants) = (&grid.postures, &grid.variants);
+    let find = |p: &str, v: &str| grid.find(p, v);
+    let highest = grid.highest(paper, 0.0);
     let top = (highest * 1.1).ceil().max(1.0);
     let speeds = r.combinations.iter().any(|c| c.speed_m_s.is_some());
     let provisional = r
         .combinations
         .iter()
         .any(|c| c.speed_m_s.is_some() && !c.speed_verified);
-    let notes = comparison_notes(paper, |v| {
-        postures
-            .iter()
-            .map(|p| find(p, v).and_then(|c| c.max_vertical_grf_bw))
-            .collect()
-    });
+    let notes = comparison_notes(paper, |v| grid.lambdas_of_variant(v));
     let w = 960.0;
     let plot = Plot {
         x: 64.0,
@@ -83,17 +59,7 @@ pub fn max_load_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> Stri
     caption.extend(notes);
     let h = legend_y + 30.0 + 16.0 * caption.len() as f64;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="24" text-anchor="middle" font-size="15">{}</text>"#,
-        w / 2.0,
-        xml(title)
-    );
+    svg_open(&mut s, w, h, title, 24.0);
     paper_bands(&mut s, &plot, paper);
     let mut keys = Vec::new();
     let groups: Vec<Group> = postures
@@ -132,7 +98,7 @@ pub fn max_load_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> Stri
     let slots = grouped_bars(&mut s, &plot, &groups, "max vertical GRF λ* (BW)", 1.0);
     one_bw_line(&mut s, &plot);
     paper_markers(&mut s, &plot, paper, &keys, &slots);
-    legend_and_notes(&mut s, &variants, plot.x, legend_y, &caption);
+    legend_and_notes(&mut s, variants, plot.x, legend_y, &caption);
     s.push_str("</svg>\n");
     s
 }

@@ -21,6 +21,10 @@ pub mod validation;
 
 use std::fmt::Write as _;
 
+use paleomech_engine::optimize::{Combination, StudyResults};
+
+use paper_values::{PaperValue, Relation};
+
 /// The colours of successive strength variants (bars and legend).
 pub(crate) const VARIANT_COLOURS: [&str; 6] = [
     "#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860",
@@ -32,6 +36,78 @@ pub(crate) fn xml(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// A study's postures and strength variants in first-seen order, with lookups by name: what the
+/// bar figures share.
+pub(crate) struct StudyGrid<'r> {
+    /// Posture names, first-seen order.
+    pub postures: Vec<&'r str>,
+    /// Variant names, first-seen order.
+    pub variants: Vec<&'r str>,
+    results: &'r StudyResults,
+}
+
+impl<'r> StudyGrid<'r> {
+    /// The grid of `results`' combinations.
+    pub fn new(results: &'r StudyResults) -> Self {
+        StudyGrid {
+            postures: unique(results.combinations.iter().map(|c| c.posture.as_str())),
+            variants: unique(results.combinations.iter().map(|c| c.variant.as_str())),
+            results,
+        }
+    }
+
+    /// The combination of posture `p` and variant `v`, if the study has it.
+    pub fn find(&self, p: &str, v: &str) -> Option<&'r Combination> {
+        self.results
+            .combinations
+            .iter()
+            .find(|c| c.posture == p && c.variant == v)
+    }
+
+    /// λ* (BW) of every posture for variant `v`, posture order (`None` where not solved).
+    pub fn lambdas_of_variant(&self, v: &str) -> Vec<Option<f64>> {
+        self.postures
+            .iter()
+            .map(|p| self.find(p, v).and_then(|c| c.max_vertical_grf_bw))
+            .collect()
+    }
+
+    /// The largest of `floor`, the paper's values (a range by its top; BW) and every finite λ*
+    /// (BW): what the λ* axis must reach.
+    pub fn highest(&self, paper: &[PaperValue], floor: f64) -> f64 {
+        paper
+            .iter()
+            .map(|p| match p.relation {
+                Relation::Equal(v) | Relation::Above(v) | Relation::Below(v) => v,
+                Relation::Range(_, hi) => hi,
+                _ => 0.0,
+            })
+            .chain(
+                self.results
+                    .combinations
+                    .iter()
+                    .filter_map(|c| c.max_vertical_grf_bw),
+            )
+            .filter(|v| v.is_finite())
+            .fold(floor, f64::max)
+    }
+}
+
+/// Opens an SVG document of `w` × `h` px on white, with `title` centred at height `title_y`.
+pub(crate) fn svg_open(s: &mut String, w: f64, h: f64, title: &str, title_y: f64) {
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{title_y}" text-anchor="middle" font-size="15">{}</text>"#,
+        w / 2.0,
+        xml(title)
+    );
 }
 
 /// The distinct values of `it` in first-seen order.

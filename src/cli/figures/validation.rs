@@ -9,8 +9,8 @@ use super::bars::{
     Bar, Group, Plot, comparison_notes, grouped_bars, legend_and_notes, one_bw_line, paper_bands,
     paper_markers,
 };
-use super::paper_values::{PaperValue, Relation};
-use super::{VARIANT_COLOURS, fmt2, unique, xml};
+use super::paper_values::PaperValue;
+use super::{StudyGrid, VARIANT_COLOURS, fmt2, svg_open};
 
 /// Two panels: (A) λ* (BW) per posture and variant with the paper's bands shaded, its values
 /// marked and the 1 BW line; (B) the mean extensor activation (0–1) of the hip, knee and ankle
@@ -18,24 +18,11 @@ use super::{VARIANT_COLOURS, fmt2, unique, xml};
 /// Below them: the variant legend and the paper's comparisons between variants set beside ours.
 /// Inputs: the study results, the scene's paper values, the title. Output: an SVG document.
 pub fn validation_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> String {
-    let postures = unique(r.combinations.iter().map(|c| c.posture.as_str()));
-    let variants = unique(r.combinations.iter().map(|c| c.variant.as_str()));
-    let find = |p: &str, v: &str| {
-        r.combinations
-            .iter()
-            .find(|c| c.posture == p && c.variant == v)
-    };
+    let grid = StudyGrid::new(r);
+    let (postures, variants) = (&grid.postures, &grid.variants);
+    let find = |p: &str, v: &str| grid.find(p, v);
     let colour = |vi: usize| VARIANT_COLOURS[vi % VARIANT_COLOURS.len()].to_string();
-    let highest = paper
-        .iter()
-        .map(|p| match p.relation {
-            Relation::Equal(v) | Relation::Above(v) | Relation::Below(v) => v,
-            Relation::Range(_, hi) => hi,
-            _ => 0.0,
-        })
-        .chain(r.combinations.iter().filter_map(|c| c.max_vertical_grf_bw))
-        .filter(|v| v.is_finite())
-        .fold(1.0_f64, f64::max);
+    let highest = grid.highest(paper, 1.0);
     let w = 960.0;
     let a = Plot {
         x: 64.0,
@@ -51,26 +38,11 @@ pub fn validation_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> St
         h: 200.0,
         top: 1.0,
     };
-    let notes = comparison_notes(paper, |v| {
-        postures
-            .iter()
-            .map(|p| find(p, v).and_then(|c| c.max_vertical_grf_bw))
-            .collect()
-    });
+    let notes = comparison_notes(paper, |v| grid.lambdas_of_variant(v));
     let legend_y = b.y + b.h + 58.0;
     let h = legend_y + 30.0 + 16.0 * notes.len() as f64;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
-        w / 2.0,
-        xml(title)
-    );
+    svg_open(&mut s, w, h, title, 22.0);
     let _ = writeln!(
         s,
         r#"<text x="{:.1}" y="{:.1}" font-weight="bold">A  maximal vertical GRF λ* per strength variant, beside the paper</text>"#,
@@ -146,7 +118,7 @@ pub fn validation_svg(r: &StudyResults, paper: &[PaperValue], title: &str) -> St
         .collect();
     let _ = grouped_bars(&mut s, &b, &groups, "activation", 0.25);
 
-    legend_and_notes(&mut s, &variants, a.x, legend_y, &notes);
+    legend_and_notes(&mut s, variants, a.x, legend_y, &notes);
     s.push_str("</svg>\n");
     s
 }
