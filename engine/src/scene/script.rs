@@ -61,6 +61,87 @@ fn sandboxed_engine(builder: Rc<RefCell<SceneBuilder>>, io: Option<Rc<dyn SceneI
     engine
 }
 
+/// A sandboxed engine with the API registered around one builder, and the scripts it compiled:
+/// kept per thread so that loading the same scene again (a sweep sample, a sensitivity run)
+/// neither registers the API nor parses the script again. Each run starts from a fresh
+/// [`SceneBuilder`] and a fresh Rhai scope, so nothing carries over between loads.
+struct SceneRunner {
+    engine: Engine,
+    builder: Rc<RefCell<SceneBuilder>>,
+    io: Option<Rc<dyn SceneIo>>,
+    /// Compiled scripts by source text (at most [`MAX_CACHED_SCRIPTS`]).
+    scripts: Vec<(String, rhai::AST)>,
+}
+
+/// How many compiled scripts a thread keeps (the oldest is dropped first).
+const MAX_CACHED_SCRIPTS: usize = 8;
+
+thread_local! {
+    static RUNNER: RefCell<Option<SceneRunner>> = const { RefCell::new(None) };
+}
+
+/// Whether two optional readers are the same object (so a cached engine can serve both).
+fn same_io(a: &Option<Rc<dyn SceneIo>>, b: &Option<Rc<dyn SceneIo>>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => std::ptr::addr_eq(Rc::as_ptr(a), Rc::as_ptr(b)),
+        _ => false,
+    }
+}
+
+impl SceneRunner {
+    fn new(io: Option<Rc<dyn SceneIo>>) -> SceneRunner {
+        let builder = Rc::new(RefCell::new(SceneBuilder::default()));
+        SceneRunner {
+            engine: sandboxed_engine(builder.clone(), io.clone()),
+            builder,
+            io,
+            scripts: Vec::new(),
+        }
+    }
+
+    /// Runs `text` on `fresh` and returns the builder's final state.
+    fn run(&mut self, text: &str, fresh: SceneBuilder) -> Result<SceneBuilder, Box<EvalAltResult>> {
+        let k = match self.scripts.iter().position(|(t, _)| t == text) {
+            Some(k) => k,
+            None => {
+                let ast = self.engine.compile(text)?;
+                if self.scripts.len() == MAX_CACHED_SCRIPTS {
+                    self.scripts.remove(0);
+                }
+                self.scripts.push((text.to_string(), ast));
+                self.scripts.len() - 1
+            }
+        };
+        *self.builder.borrow_mut() = fresh;
+        let outcome = self.engine.run_ast(&self.scripts[k].1);
+        let done = std::mem::take(&mut *self.builder.borrow_mut());
+        outcome.map(|()| done)
+    }
+}
+
+/// Runs the script `text` with the builder `fresh` on this thread's cached engine (built on
+/// first use, or again when `io` is another reader); a nested load on the same thread (while
+/// the cached engine is busy) gets an engine of its own. Returns the builder after the script.
+fn run_script(
+    text: &str,
+    fresh: SceneBuilder,
+    io: Option<Rc<dyn SceneIo>>,
+) -> Result<SceneBuilder, Box<EvalAltResult>> {
+    RUNNER.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut slot) => {
+            if !slot.as_ref().is_some_and(|r| same_io(&r.io, &io)) {
+                *slot = Some(SceneRunner::new(io));
+            }
+            match slot.as_mut() {
+                Some(runner) => runner.run(text, fresh),
+                None => SceneRunner::new(None).run(text, fresh),
+            }
+        }
+        Err(_) => SceneRunner::new(io).run(text, fresh),
+    })
+}
+
 /// Loads `path` (a scene folder containing `scene.rhai`, or a `.rhai` file) without external
 /// file formats (`import_osim` and `motion_pose` fail with a message).
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
@@ -124,24 +205,21 @@ pub fn load_scene_source_with_params(
     io: Option<Rc<dyn SceneIo>>,
     overrides: &BTreeMap<String, f64>,
 ) -> Result<Scene, SceneError> {
-    let builder = Rc::new(RefCell::new(SceneBuilder {
+    let fresh = SceneBuilder {
         dir: dir.to_path_buf(),
-        model: Model::default(),
-        study: Default::default(),
-        build: Default::default(),
-        params: Vec::new(),
         param_overrides: overrides.clone(),
-    }));
-    let engine = sandboxed_engine(builder.clone(), io);
+        ..SceneBuilder::default()
+    };
     let error = |problems| SceneError::new(file.to_path_buf(), text.to_string(), problems);
-    if let Err(e) = engine.run(text) {
-        return Err(error(vec![script_problem(&e)]));
-    }
-    drop(engine);
-    let mut model = std::mem::take(&mut builder.borrow_mut().model);
-    let study = builder.borrow_mut().study.spec.take();
-    let build = std::mem::take(&mut builder.borrow_mut().build);
-    let params = std::mem::take(&mut builder.borrow_mut().params);
+    let builder = run_script(text, fresh, io).map_err(|e| error(vec![script_problem(&e)]))?;
+    let SceneBuilder {
+        mut model,
+        study,
+        build,
+        params,
+        ..
+    } = builder;
+    let study = study.spec;
     if let Some(unknown) = overrides
         .keys()
         .find(|k| !params.iter().any(|p| &p.name == *k))
@@ -455,5 +533,40 @@ muscle("quad", #{ points: [#{ body: "femur", at: [0.03, -0.1, 0] },
         );
         assert!(p.message.contains("side \"+q\""), "{}", p.message);
         assert_eq!(p.at.map(|a| a.line), Some(7));
+    }
+
+    /// The per-thread engine and compiled script serve repeated loads without carrying state:
+    /// every load sees its own overrides, a failing load between two good ones leaves nothing
+    /// behind, and a second scene text is compiled beside the first.
+    #[test]
+    fn repeated_loads_on_the_cached_engine_are_independent() {
+        let text = r#"
+let m = param("mass", #{ nominal: 2.0, lo: 1.0, hi: 3.0, unit: "kg", source: "assumption" });
+let a = body("a", #{ mass: m });
+joint("j", #{ type: "pin", parent: "ground", child: a, coordinates: [#{ name: "q" }] });
+"#;
+        let at = |mass: Option<f64>| {
+            let overrides: BTreeMap<String, f64> =
+                mass.map(|m| ("mass".to_string(), m)).into_iter().collect();
+            load_scene_source_with_params(
+                Path::new("p.rhai"),
+                Path::new("/nonexistent-scene-dir"),
+                text,
+                None,
+                &overrides,
+            )
+        };
+        assert_eq!(at(Some(2.5)).unwrap().model.bodies[0].mass, 2.5);
+        assert_eq!(at(None).unwrap().model.bodies[0].mass, 2.0);
+        let bad =
+            first_problem("let a = body(\"a\", #{ mass: 1.0 });\nbody(\"a\", #{ mass: 1.0 });\n");
+        assert_eq!(bad.at.map(|p| p.line), Some(2), "{}", bad.message);
+        let again = at(Some(1.5)).unwrap();
+        assert_eq!(again.model.bodies.len(), 1);
+        assert_eq!(again.model.bodies[0].mass, 1.5);
+        assert_eq!(again.params.len(), 1);
+        assert_eq!(load(GOOD).unwrap().model.bodies.len(), 2);
+        let syntax = first_problem("let a = ;");
+        assert_eq!(syntax.at.map(|p| p.line), Some(1), "{}", syntax.message);
     }
 }
