@@ -47,10 +47,12 @@ impl CliError {
 #[derive(Debug, Parser)]
 #[command(name = "paleomech", version, about)]
 pub struct Cli {
+    /// The subcommand to run.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands of `paleomech`, one variant each with its arguments.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scene's analyses (default: the Coelophysis study in scenes/coelophysis).

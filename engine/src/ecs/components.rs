@@ -23,8 +23,11 @@ pub struct BodyIndex(pub usize);
 /// A joint entity's model data, with the entities it connects.
 #[derive(Component, Debug, Clone)]
 pub struct Joint {
+    /// The joint as the model declares it.
     pub model: model::Joint,
+    /// The parent body entity (the ground entity for a root joint).
     pub parent: Entity,
+    /// The child body entity.
     pub child: Entity,
     /// The coordinate entities this joint owns, in the joint's order.
     pub coordinates: Vec<Entity>,
@@ -49,6 +52,7 @@ pub struct GlobalPose(pub DAffine3);
 /// The body tree of the spawned model (static).
 #[derive(Resource, Debug, Clone)]
 pub struct Kinematics {
+    /// The ordered joints and couplers forward kinematics runs over.
     pub tree: KinematicTree,
     /// Body entities by tree index (0 = ground).
     pub bodies: Vec<Entity>,
@@ -105,7 +109,10 @@ pub struct MusclePathGeometry {
 /// −∂L/∂q by central differences (empty when the cross-check is off).
 #[derive(Component, Debug, Clone, Default, PartialEq)]
 pub struct MomentArms {
+    /// Virtual-work moment arm about each coordinate (m, or dimensionless for a translational
+    /// coordinate), model order.
     pub virtual_work: Vec<f64>,
+    /// −∂L/∂q by central differences, model order; empty when the cross-check is off.
     pub geometric: Vec<f64>,
     /// Coordinates (model indices) where the two differ by more than the tolerance.
     pub disagreements: Vec<usize>,
@@ -172,6 +179,8 @@ impl Default for MomentArmSettings {
 /// A prescribed ground reaction force (ground frame): point of application (m) and force (N).
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct GroundReactionForce {
+    /// Point of application in ground, m.
     pub point: glam::DVec3,
+    /// Force the ground applies to the contact body, in ground, N (vertical: λ × body weight).
     pub force: glam::DVec3,
 }

@@ -45,13 +45,16 @@ pub trait Plugin {
 /// Why a model could not be spawned.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
+    /// [`validate`](crate::model::validate) found issues (all listed) in the model to spawn.
     #[error("the model is invalid:\n{}", .0.iter().map(|i| format!("  - {i}")).collect::<Vec<_>>().join("\n"))]
     InvalidModel(Vec<ModelIssue>),
 }
 
 /// A world, its tick schedule, and the entities of one model.
 pub struct Sim {
+    /// The ECS world: the model's entities and the stage resources.
     pub world: World,
+    /// The systems one tick runs, in the mechanics sets' order.
     pub schedule: Schedule,
 }
 

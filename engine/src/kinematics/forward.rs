@@ -15,44 +15,62 @@ use super::spatial_transform::{AffineDerivative, SpatialTransform};
 /// A joint of the tree, with body indices (0 = ground) and its frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TreeJoint {
+    /// Index of the parent body (0 = ground).
     pub parent: usize,
+    /// Index of the child body the joint places.
     pub child: usize,
     /// Pose of the joint frame F in the parent body frame.
     pub parent_offset: DAffine3,
     /// Pose of the joint frame M in the child body frame.
     pub child_offset: DAffine3,
+    /// X_FM(q), with indices into the model's coordinate vector.
     pub transform: SpatialTransform,
 }
 
 /// q_dependent = f(q_independent).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoordinateCoupler {
+    /// Index of the dependent coordinate (its value is overwritten).
     pub dependent: usize,
+    /// Index of the independent coordinate.
     pub independent: usize,
+    /// f in q_dependent = f(q_independent).
     pub function: CoordinateFunction,
 }
 
 /// Why a set of joints does not form a tree rooted at ground.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum TreeError {
+    /// A joint's parent or child index is not below the body count.
     #[error("joint {joint} refers to body index {body}, but there are only {count} bodies")]
     UnknownBody {
+        /// Index of the joint (as given).
         joint: usize,
+        /// The out-of-range body index.
         body: usize,
+        /// Number of bodies, ground included.
         count: usize,
     },
+    /// Two joints place the same child body.
     #[error("body index {body} is the child of two joints ({first} and {second})")]
     TwoParents {
+        /// The body placed twice.
         body: usize,
+        /// Index of the first joint that places it.
         first: usize,
+        /// Index of the second joint that places it.
         second: usize,
     },
+    /// A joint (index given) has ground as its child.
     #[error("ground (body 0) cannot be the child of joint {0}")]
     GroundIsChild(usize),
+    /// The joints (indices given) cannot be reached from ground: a loop or a detached chain.
     #[error("joints {0:?} form a loop or are not connected to ground")]
     NotConnected(Vec<usize>),
+    /// A coupler (index given) names a dependent or independent coordinate past the count.
     #[error("coupler {0} refers to a coordinate index out of range")]
     CouplerOutOfRange(usize),
+    /// A joint's (index given) transform uses a coordinate index past the count.
     #[error("joint {0} is driven by a coordinate index out of range")]
     CoordinateOutOfRange(usize),
 }

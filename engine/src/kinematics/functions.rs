@@ -10,16 +10,27 @@ use serde::{Deserialize, Serialize};
 /// Why a function could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FunctionError {
+    /// Fewer knots (count given) than the function needs: 2 for a spline or a linear piecewise
+    /// function, 1 for a constant one.
     #[error("spline needs at least 2 knots, got {0}")]
     TooFewKnots(usize),
+    /// The knot abscissae and values have different lengths (x's, then y's).
     #[error("spline x and y have different lengths ({0} and {1})")]
     LengthMismatch(usize, usize),
+    /// A knot abscissa is not above the one before it.
     #[error(
         "spline knots must be strictly increasing (x[{index}] = {value} is not above the previous knot)"
     )]
-    NotIncreasing { index: usize, value: f64 },
+    NotIncreasing {
+        /// Index of the offending knot.
+        index: usize,
+        /// Its abscissa.
+        value: f64,
+    },
+    /// A knot, value or coefficient (given) is NaN or infinite.
     #[error("function coefficient or knot is not a finite number ({0})")]
     NonFinite(f64),
+    /// A polynomial without coefficients.
     #[error("polynomial needs at least one coefficient")]
     EmptyPolynomial,
 }

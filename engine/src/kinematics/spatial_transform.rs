@@ -13,7 +13,9 @@ use super::rotation::{rotation_about, skew};
 /// the function applied to it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AxisTerm {
+    /// Index of the coordinate q_c in the coordinate vector the transform is evaluated with.
     pub coordinate: usize,
+    /// f, giving the axis value (rad or m) from q_c (rad or m).
     pub function: CoordinateFunction,
 }
 
@@ -21,7 +23,10 @@ pub struct AxisTerm {
 /// s = Σ_terms f(q_c) (zero when there are no terms).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransformAxis {
+    /// Unit direction: for a rotation, in the frame left by the preceding rotations (the first
+    /// in F); for a translation, in F.
     pub axis: DVec3,
+    /// Terms whose sum is the axis value s (rad for rotations, m for translations).
     pub terms: Vec<AxisTerm>,
 }
 
@@ -67,11 +72,14 @@ impl TransformAxis {
 /// x ↦ dM·x + dt.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AffineDerivative {
+    /// dM, the derivative of the linear part.
     pub matrix: DMat3,
+    /// dt, the derivative of the translation (m per unit of the scalar).
     pub translation: DVec3,
 }
 
 impl AffineDerivative {
+    /// The derivative of a transform that does not depend on the scalar.
     pub const ZERO: AffineDerivative = AffineDerivative {
         matrix: DMat3::ZERO,
         translation: DVec3::ZERO,
@@ -99,7 +107,9 @@ impl AffineDerivative {
 /// The six transform axes of a joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpatialTransform {
+    /// Rotation axes 1–3, applied in order: R_FM = R(s1, a1)·R(s2, a2)·R(s3, a3).
     pub rotations: [TransformAxis; 3],
+    /// Translation axes 4–6: p_FM = s4·t1 + s5·t2 + s6·t3, in F.
     pub translations: [TransformAxis; 3],
 }
 

@@ -30,15 +30,20 @@ pub use wrap_shape::{
 /// Where in a scene script an element was declared (1-based line and column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SourcePos {
+    /// Line, 1-based.
     pub line: usize,
+    /// Column, 1-based.
     pub column: usize,
 }
 
 /// Units a mesh file is stored in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MeshUnits {
+    /// mm (factor 1e-3 to metres).
     Millimetre,
+    /// cm (factor 1e-2 to metres).
     Centimetre,
+    /// m.
     Metre,
 }
 
@@ -70,6 +75,7 @@ pub struct MeshRef {
     pub declared: String,
     /// Resolved path on disk.
     pub path: std::path::PathBuf,
+    /// Units the file's vertex coordinates are stored in; scaled to metres on loading.
     pub units: MeshUnits,
     /// Pose of the mesh frame in the body frame (mesh frame → body frame): a body-frame point is
     /// `offset.to_affine()` applied to the mesh vertex after scaling it to metres. Identity for
@@ -81,6 +87,7 @@ pub struct MeshRef {
 /// A rigid segment (bone plus soft tissue) with its inertial properties in its own frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Body {
+    /// Unique body name (joints, path points and wrap surfaces refer to it).
     pub name: String,
     /// Mass, kg.
     pub mass: f64,
@@ -88,14 +95,18 @@ pub struct Body {
     pub com: DVec3,
     /// Inertia tensor about the COM in the body frame, kg·m² (matrix elements: Ixy = −∫xy dm).
     pub inertia: DMat3,
+    /// Bone (or other) meshes attached to the body.
     pub meshes: Vec<MeshRef>,
+    /// Where the scene script declared the body; `None` for imported or generated bodies.
     pub declared_at: Option<SourcePos>,
 }
 
 /// A frame fixed on a body: translation (m) and body-fixed X-Y-Z orientation (rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Offset {
+    /// Origin of the frame in the body frame, m.
     pub translation: DVec3,
+    /// Body-fixed X-Y-Z rotation angles of the frame relative to the body, rad.
     pub orientation_xyz: DVec3,
 }
 
@@ -112,14 +123,18 @@ impl Offset {
 /// Whether a coordinate is an angle (rad) or a length (m).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum CoordinateKind {
+    /// An angle, rad.
     Rotational,
+    /// A length, m.
     Translational,
 }
 
 /// A generalised coordinate owned by a joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Coordinate {
+    /// Unique coordinate name (joints, couplers and muscles' moving points refer to it).
     pub name: String,
+    /// Angle or length.
     pub kind: CoordinateKind,
     /// Default value (rad or m).
     pub default: f64,
@@ -129,6 +144,7 @@ pub struct Coordinate {
     pub locked: bool,
     /// A clamped coordinate is kept inside its range.
     pub clamped: bool,
+    /// Where the scene script declared the coordinate; `None` for imported coordinates.
     pub declared_at: Option<SourcePos>,
 }
 
@@ -136,31 +152,47 @@ pub struct Coordinate {
 /// index i means `coordinates[i]` of this joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
+    /// Unique joint name.
     pub name: String,
+    /// Kind of joint (pin, ball, custom, …), as declared.
     pub joint_type: JointType,
+    /// Name of the parent body ([`GROUND`] for a root joint).
     pub parent: String,
+    /// Name of the child body the joint places.
     pub child: String,
+    /// Pose of the joint frame F in the parent body frame.
     pub parent_offset: Offset,
+    /// Pose of the joint frame M in the child body frame.
     pub child_offset: Offset,
     /// Names of the coordinates this joint owns (entries of [`Model::coordinates`]).
     pub coordinates: Vec<String>,
+    /// Pose of M in F as a function of the joint's coordinates (local indices).
     pub transform: SpatialTransform,
+    /// Where the scene script declared the joint; `None` for imported joints.
     pub declared_at: Option<SourcePos>,
 }
 
 /// A complete model: ground is implicit (named "ground") and is every root joint's parent.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Model {
+    /// Model name (the scene's or the `.osim` model's).
     pub name: String,
+    /// Bodies, ground excluded; body index i + 1 is `bodies[i]` (see [`Model::body_index`]).
     pub bodies: Vec<Body>,
+    /// Joints, each placing one child body on its parent.
     pub joints: Vec<Joint>,
+    /// Every joint's coordinates, in model order (the order of coordinate vectors `q`).
     pub coordinates: Vec<Coordinate>,
+    /// Coordinate couplers: dependent coordinates that are functions of independent ones.
     #[serde(default)]
     pub couplers: Vec<Coupler>,
+    /// Wrap surfaces fixed on bodies, referred to by name from [`Muscle::wraps`].
     #[serde(default)]
     pub wrap_surfaces: Vec<WrapSurface>,
+    /// Muscle–tendon units.
     #[serde(default)]
     pub muscles: Vec<Muscle>,
+    /// Coordinate actuators (OpenSim `CoordinateActuator`), e.g. residual or reserve torques.
     #[serde(default)]
     pub actuators: Vec<CoordinateActuator>,
     /// How wrapped paths are computed: OpenSim-compatible (imported models) or exact geodesics.

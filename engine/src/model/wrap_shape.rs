@@ -10,8 +10,11 @@ use glam::DVec3;
 /// A coordinate axis of a wrap surface's frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Axis {
+    /// The wrap frame's x axis (index 0).
     X,
+    /// The wrap frame's y axis (index 1).
     Y,
+    /// The wrap frame's z axis (index 2).
     Z,
 }
 
@@ -32,7 +35,12 @@ pub enum WrapSide {
     /// Unconstrained (`all`): the shortest wrap is taken.
     All,
     /// The path must pass on the side where `axis` coordinate has the sign `sign` (+1 or -1).
-    Constrained { axis: Axis, sign: i8 },
+    Constrained {
+        /// The wrap-frame axis whose coordinate is constrained.
+        axis: Axis,
+        /// Required sign of that coordinate: +1 or −1.
+        sign: i8,
+    },
 }
 
 impl WrapSide {
@@ -71,37 +79,50 @@ pub enum WrapMode {
 /// OpenSim's ellipsoid wrapping-plane method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum EllipsoidMethod {
+    /// OpenSim's default `hybrid`: the axial (Frans) plane point, blended into the fan average
+    /// of closest points along the entry–exit chord when the path is oblique to every axis.
     #[default]
     Hybrid,
+    /// `midpoint`: the closest ellipsoid point to the midpoint of the entry–exit chord.
     Midpoint,
+    /// `axial`: the Frans point, the closest point in the section by the zero plane of the axis
+    /// the path runs most nearly along.
     Axial,
 }
 
 /// The geometric shape of a wrap surface.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum WrapShape {
+    /// A sphere ([`WrapSphere`]).
     Sphere(WrapSphere),
+    /// A finite cylinder ([`WrapCylinder`]).
     Cylinder(WrapCylinder),
+    /// A triaxial ellipsoid ([`WrapEllipsoid`]).
     Ellipsoid(WrapEllipsoid),
+    /// A torus ([`WrapTorus`]).
     Torus(WrapTorus),
 }
 
 /// Sphere of radius `radius` centred at the wrap frame origin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WrapSphere {
+    /// Radius, m.
     pub radius: f64,
 }
 
 /// Cylinder of radius `radius` about the wrap frame's z axis, extent z ∈ [−length/2, length/2].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WrapCylinder {
+    /// Radius, m.
     pub radius: f64,
+    /// Length along z, m.
     pub length: f64,
 }
 
 /// Ellipsoid with semi-axes `radii` along the wrap frame's x, y, z axes, centred at the origin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WrapEllipsoid {
+    /// Semi-axis lengths along x, y, z, m.
     pub radii: DVec3,
 }
 
@@ -109,7 +130,9 @@ pub struct WrapEllipsoid {
 /// `inner_radius` (OpenSim's naming).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WrapTorus {
+    /// Tube radius, m.
     pub inner_radius: f64,
+    /// Ring radius (centre of the tube to the torus axis), m.
     pub outer_radius: f64,
 }
 

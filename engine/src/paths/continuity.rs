@@ -54,7 +54,9 @@ impl Default for ContinuitySpec {
 /// One reported step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuityEvent {
+    /// Name of the muscle whose path changed.
     pub muscle: String,
+    /// Name of the swept coordinate.
     pub coordinate: String,
     /// The swept coordinate's value at the step after the change (rad or m).
     pub value: f64,
@@ -73,8 +75,11 @@ pub struct ContinuityEvent {
 /// The sampled curves of one (muscle, coordinate) pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuityCurve {
+    /// Name of the muscle.
     pub muscle: String,
+    /// Name of the swept coordinate.
     pub coordinate: String,
+    /// Whether the coordinate is rotational (values in rad) rather than translational (m).
     pub rotational: bool,
     /// Coordinate values, rad or m.
     pub values: Vec<f64>,
@@ -108,18 +113,32 @@ impl ContinuityReport {
 /// Why a sweep cannot be run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ContinuityError {
+    /// The model's muscle paths cannot be compiled.
     #[error(transparent)]
     Path(#[from] PathError),
+    /// A coordinate named in the spec is not in the model.
     #[error("unknown coordinate '{name}'; the model's coordinates are: {known}")]
-    UnknownCoordinate { name: String, known: String },
+    UnknownCoordinate {
+        /// The name asked for.
+        name: String,
+        /// The model's coordinate names, comma-separated.
+        known: String,
+    },
+    /// A coordinate named in the spec is a coupler's dependent (its name, then the independent
+    /// coordinate's).
     #[error("coordinate '{0}' is set by a coupler from '{1}': sweep '{1}' instead")]
     Dependent(String, String),
+    /// A step or the threshold is not a positive finite number (the message says which).
     #[error("{0}")]
     BadSpec(String),
+    /// A muscle's length is NaN or infinite at a swept value.
     #[error("muscle '{muscle}' has no finite length at {coordinate} = {value}")]
     NonFinite {
+        /// Name of the muscle.
         muscle: String,
+        /// Name of the swept coordinate.
         coordinate: String,
+        /// The coordinate's value there (rad or m).
         value: f64,
     },
 }

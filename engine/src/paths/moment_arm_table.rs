@@ -44,7 +44,9 @@ pub struct MomentArmRow {
     pub frame: usize,
     /// Frame time, s.
     pub time: f64,
+    /// Name of the muscle.
     pub muscle: String,
+    /// Name of the coordinate the moment arm is about.
     pub coordinate: String,
     /// MTU length, m.
     pub length_m: f64,
@@ -61,6 +63,7 @@ pub struct MomentArmRow {
 /// same (muscle, coordinate) pairs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MomentArmTable {
+    /// Every row, frame by frame.
     pub rows: Vec<MomentArmRow>,
     /// The (muscle, coordinate) names of the rows of one frame.
     pub pairs: Vec<(String, String)>,
@@ -71,26 +74,45 @@ pub struct MomentArmTable {
 /// Why a table cannot be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MomentArmError {
+    /// The model's muscle paths cannot be compiled.
     #[error(transparent)]
     Path(#[from] PathError),
+    /// A muscle or coordinate named in the spec is not in the model.
     #[error("unknown {what} '{name}'; the model's {what}s are: {known}")]
     Unknown {
+        /// `"muscle"` or `"coordinate"`.
         what: &'static str,
+        /// The name asked for.
         name: String,
+        /// The model's names of that kind, comma-separated.
         known: String,
     },
+    /// `times` and `poses` have different lengths.
     #[error("{times} times for {poses} poses")]
-    Mismatch { times: usize, poses: usize },
+    Mismatch {
+        /// Number of times.
+        times: usize,
+        /// Number of poses.
+        poses: usize,
+    },
+    /// A pose's coordinate vector is not as long as the model's coordinate list.
     #[error("pose {frame} has {got} coordinates, the model has {expected}")]
     PoseSize {
+        /// Frame index (0-based).
         frame: usize,
+        /// Length of the pose.
         got: usize,
+        /// Number of model coordinates.
         expected: usize,
     },
+    /// A selected muscle's length is NaN or infinite at a frame.
     #[error("muscle '{muscle}' has no finite length at frame {frame} (t = {time} s)")]
     NonFinite {
+        /// Name of the muscle.
         muscle: String,
+        /// Frame index (0-based).
         frame: usize,
+        /// Frame time, s.
         time: f64,
     },
 }

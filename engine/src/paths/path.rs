@@ -29,8 +29,16 @@ pub const MULTI_WRAP_PASSES: usize = 8;
 /// Why a model's muscles cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PathError {
+    /// A muscle cannot be compiled or evaluated (e.g. fewer than two points, an unknown body or
+    /// wrap surface, a length that is not finite).
     #[error("muscle '{muscle}': {message}")]
-    Muscle { muscle: String, message: String },
+    Muscle {
+        /// Name of the muscle (or a placeholder such as `(excursion)` for a bad spec).
+        muscle: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The model's joints do not form a tree rooted at ground.
     #[error("the model's joints do not form a tree: {0}")]
     Tree(#[from] TreeError),
 }
@@ -78,7 +86,12 @@ pub enum PointSource {
     /// The i-th defined path point of the muscle.
     Defined(usize),
     /// A tangent point of the muscle's w-th path wrap (`first` = r1, else r2).
-    WrapTangent { wrap: usize, first: bool },
+    WrapTangent {
+        /// Index of the wrap in the muscle's path wraps.
+        wrap: usize,
+        /// True for the first tangent point r1, false for r2.
+        first: bool,
+    },
 }
 
 /// One point of the current path.
@@ -90,6 +103,7 @@ pub struct CurrentPoint {
     pub body: usize,
     /// Position in that body's frame, m.
     pub local: DVec3,
+    /// The defined point or wrap tangent point it is.
     pub source: PointSource,
 }
 

@@ -19,6 +19,7 @@ use super::wrap::WrapStatus;
 /// Contact state of one of a muscle's path wraps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WrapContact {
+    /// Whether and why the wrap is in contact.
     pub status: WrapStatus,
     /// Defined point (0-based) that starts the wrapped segment, when wrapped.
     pub segment: Option<usize>,

@@ -29,6 +29,7 @@ pub enum WrapStatus {
 /// Result of wrapping the straight segment p1→p2 over one surface, in the wrap frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WrapResult {
+    /// Whether the segment wrapped, and why.
     pub status: WrapStatus,
     /// First tangent point (path leaves the straight segment from p1 here), wrap frame, m.
     pub r1: DVec3,

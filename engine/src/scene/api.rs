@@ -33,6 +33,7 @@ use super::options::{Options, number, numbers};
 pub struct SceneBuilder {
     /// The scene folder: every asset path is relative to it and may not leave it.
     pub dir: PathBuf,
+    /// The model declared so far.
     pub model: Model,
     /// The maximal-load study being declared (see `super::study_api`).
     pub study: super::study_api::StudyDraft,

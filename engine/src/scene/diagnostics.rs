@@ -10,7 +10,9 @@ use crate::model::SourcePos;
 /// One problem in a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneProblem {
+    /// What is wrong, as printed after `file:line:column: `.
     pub message: String,
+    /// The script call that caused it; `None` when no position is known.
     pub at: Option<SourcePos>,
 }
 

@@ -27,6 +27,7 @@ pub struct Scene {
     pub dir: PathBuf,
     /// The script file.
     pub file: PathBuf,
+    /// The model the script declared (SI units, radians).
     pub model: Model,
     /// The maximal-load study, when the script declares one with `max_load_study`.
     pub study: Option<StudySpec>,

@@ -50,9 +50,13 @@ pub trait SceneIo {
 /// A study being declared.
 #[derive(Debug, Default)]
 pub struct StudyDraft {
+    /// Set by `ground_contact`: the contact body's name and the contact point in its frame, m.
     pub contact: Option<(String, DVec3)>,
+    /// Postures declared by `pose` and `motion_pose`, in script order.
     pub postures: Vec<Posture>,
+    /// Strength variants declared by `strength`, in script order.
     pub variants: Vec<StrengthVariant>,
+    /// Reserve actuators declared by `reserve`, in script order.
     pub reserves: Vec<ReserveSpec>,
     /// Set by `mtu_excursions`.
     pub excursion: Option<ExcursionSpec>,
@@ -464,6 +468,10 @@ pub(super) fn import_model_file(
         .map_err(|e| format!("{call}(\"{file}\"): {e}"))
 }
 
+/// Registers the study verbs on `engine`, writing into `builder`: `import_osim`, `lock`,
+/// `ground_contact`, `reserve`, `pose`, `motion_pose`, `strength`, `mtu_excursions` and
+/// `max_load_study`. `io` imports models and reads motion frames; without it `import_osim` and
+/// `motion_pose` fail with a script error.
 pub fn register_study(
     engine: &mut Engine,
     builder: Rc<RefCell<SceneBuilder>>,

@@ -9,25 +9,34 @@ pub enum OsimError {
     /// The file could not be read from disk.
     #[error("{file}: cannot read the OpenSim model: {source} (check the path and its permissions)")]
     Io {
+        /// The path that could not be read.
         file: String,
+        /// The underlying I/O error.
         #[source]
         source: std::io::Error,
     },
     /// The text is not well-formed XML.
     #[error("{file}:{line}:{column}: malformed XML: {message} (fix the XML syntax at that place)")]
     Xml {
+        /// The file being parsed.
         file: String,
+        /// 1-based line of the syntax error.
         line: u32,
+        /// 1-based column of the syntax error.
         column: u32,
+        /// The XML parser's message.
         message: String,
     },
     /// An element the analysis needs is missing, malformed or of an unsupported kind.
     #[error("{file}:{line}: {element}: {message}")]
     Element {
+        /// The file being imported.
         file: String,
+        /// 1-based line of the element.
         line: u32,
         /// Element path inside the document.
         element: String,
+        /// What is wrong with the element and, where possible, how to fix it.
         message: String,
     },
 }
@@ -49,7 +58,9 @@ pub enum WarningKind {
 /// Something the importer skipped or could not resolve, with where it is in the file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ImportWarning {
+    /// How serious the warning is.
     pub kind: WarningKind,
+    /// The file the element is in (the model or an included file).
     pub file: String,
     /// 1-based line of the element.
     pub line: u32,
@@ -57,6 +68,7 @@ pub struct ImportWarning {
     pub element: String,
     /// The element's tag name (used to group warnings).
     pub tag: String,
+    /// What was skipped or not resolved, and why.
     pub message: String,
 }
 

@@ -17,9 +17,13 @@ use crate::jacobian::body_twist;
 /// The rapier joint a model joint became.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointMapping {
+    /// No coordinates: a fixed joint.
     Fixed,
+    /// One coordinate that only rotates the joint frame: a revolute about its axis.
     Revolute,
+    /// One coordinate that only translates the joint frame: a prismatic joint along it.
     Prismatic,
+    /// Three coordinates that only rotate the joint frame: a spherical joint.
     Spherical,
     /// Two revolute joints in series through a light intermediate body (two rotational
     /// coordinates; see the crate docs).
@@ -31,6 +35,7 @@ pub enum JointMapping {
     /// from rest); only approximate once the joint moves (see the crate docs, "General
     /// one-coordinate twists").
     FrozenScrewAxisRevolute,
+    /// Six coordinates: a free joint.
     Free,
 }
 
@@ -54,6 +59,7 @@ pub struct ScrewAxis {
 pub struct MappedJoint {
     /// Model joint name.
     pub name: String,
+    /// Which rapier joint (or chain of joints) stands for it.
     pub mapping: JointMapping,
     /// Tree index of the child body.
     pub child: usize,

@@ -12,6 +12,7 @@ use crate::{BuildOptions, HeldActuation, Replay, replay};
 /// Settings and the last result of the forward-dynamics check.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct ForwardDynamics {
+    /// How the model is built in rapier for each replay.
     pub options: BuildOptions,
     /// Replay duration, s (0: only the initial accelerations, one step).
     pub duration: f64,
@@ -22,6 +23,7 @@ pub struct ForwardDynamics {
 /// Adds the [`ForwardDynamics`] resource and its system to `MechanicsSystems::Record`.
 #[derive(Debug, Clone, Default)]
 pub struct ForwardDynamicsPlugin {
+    /// How the model is built in rapier (copied into [`ForwardDynamics`]).
     pub options: BuildOptions,
     /// Replay duration, s (e.g. 0.05 for `drift_deg_after_50ms`).
     pub duration: f64,

@@ -25,6 +25,7 @@ pub struct InitialAccelerations {
 /// A short forward replay with the actuation held.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
+    /// Generalised accelerations at t = 0, from rest.
     pub initial: InitialAccelerations,
     /// Duration simulated, s.
     pub duration: f64,

@@ -43,6 +43,7 @@ use frames::collect_wraps_and_meshes;
 /// muscle-dynamics curves; shown only on request).
 #[derive(Debug, Clone)]
 pub struct ImportReport {
+    /// The imported model (SI units, radians; [`WrapMode::OpenSim`] wrapping).
     pub model: Model,
     /// Skipped or approximated elements after which a result may differ from OpenSim's.
     pub warnings: Vec<ImportWarning>,
