@@ -22,7 +22,9 @@ pub enum ModelSource {
 /// the model's folder and `name` the model's name) and its origin.
 #[derive(Debug, Clone)]
 pub struct LoadedModel {
+    /// The loaded scene (for an `.osim`, the imported model wrapped in a scene without a study).
     pub scene: Scene,
+    /// Whether it came from a scene script or an `.osim` file.
     pub source: ModelSource,
 }
 

@@ -45,7 +45,7 @@ pub trait Plugin {
 /// Why a model could not be spawned.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
-    /// [`validate`](crate::model::validate) found issues (all listed) in the model to spawn.
+    /// [`validate`](fn@crate::model::validate) found issues (all listed) in the model to spawn.
     #[error("the model is invalid:\n{}", .0.iter().map(|i| format!("  - {i}")).collect::<Vec<_>>().join("\n"))]
     InvalidModel(Vec<ModelIssue>),
 }

@@ -235,14 +235,21 @@ pub enum CoordinateFunction {
     /// f(q) = value.
     Constant(f64),
     /// f(q) = slope·q + intercept (OpenSim `LinearFunction <coefficients>slope intercept`).
-    Linear { slope: f64, intercept: f64 },
+    Linear {
+        /// Output per unit input.
+        slope: f64,
+        /// Value at q = 0.
+        intercept: f64,
+    },
     /// f(q) = Σ c_k q^(n−1−k), coefficients highest order first (OpenSim `PolynomialFunction`).
     Polynomial(Vec<f64>),
     /// OpenSim `SimmSpline` (and `NaturalCubicSpline`, which OpenSim renames to it on load).
     SimmSpline(SimmSpline),
     /// f(q) = scale·g(q) (OpenSim `MultiplierFunction`).
     Multiplier {
+        /// The factor the inner function's value is multiplied by.
         scale: f64,
+        /// The inner function g.
         function: Box<CoordinateFunction>,
     },
     /// OpenSim `PiecewiseLinearFunction` or `PiecewiseConstantFunction`.

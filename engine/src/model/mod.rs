@@ -192,7 +192,7 @@ pub struct Model {
     /// Muscle–tendon units.
     #[serde(default)]
     pub muscles: Vec<Muscle>,
-    /// Coordinate actuators (OpenSim `CoordinateActuator`), e.g. residual or reserve torques.
+    /// Torque or force actuators on single coordinates (OpenSim `CoordinateActuator`).
     #[serde(default)]
     pub actuators: Vec<CoordinateActuator>,
     /// How wrapped paths are computed: OpenSim-compatible (imported models) or exact geodesics.

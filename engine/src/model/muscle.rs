@@ -52,7 +52,7 @@ pub enum PathPointKind {
 /// A point of a muscle path on a body.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PathPoint {
-    /// Point name (unique within its muscle).
+    /// Point name (the OpenSim path point's name; written back on export).
     pub name: String,
     /// Name of the body the point is fixed on.
     pub body: String,

@@ -66,16 +66,24 @@ impl Motion {
 /// Why a motion could not be read or written.
 #[derive(Debug, thiserror::Error)]
 pub enum MotionError {
+    /// The file could not be read or written.
     #[error("{file}: cannot read or write the motion: {source}")]
     Io {
+        /// The path.
         file: String,
+        /// The underlying I/O error.
         #[source]
         source: std::io::Error,
     },
+    /// The text is not a valid motion (header, column names or numbers), or the table to write
+    /// is malformed.
     #[error("{file}:{line}: {message}")]
     Format {
+        /// The file (or name) of the motion.
         file: String,
+        /// 1-based line of the problem (0 for a table that cannot be written).
         line: usize,
+        /// What is wrong.
         message: String,
     },
 }

@@ -39,7 +39,12 @@ pub const FOOT_GROUP: Group = Group::GROUP_2;
 #[derive(Debug, Clone, PartialEq)]
 pub enum FootShape {
     /// A ball of `radius` (m) centred at `centre` (m, body frame).
-    Ball { centre: DVec3, radius: f64 },
+    Ball {
+        /// Centre in the body frame, m.
+        centre: DVec3,
+        /// Radius, m.
+        radius: f64,
+    },
     /// The convex hull of `points` (m, body frame).
     ConvexHull(Vec<DVec3>),
 }
