@@ -99,7 +99,7 @@ pub fn run(
     // comparison with it.
     let mut validation = match scene.build.validation(&scene.model) {
         None => None,
-        Some(v) => Some(v.map_err(CliError::user)?),
+        Some(v) => Some(v.map_err(|e| CliError::user(e.to_string()))?),
     };
     let mut study = None;
     if let Some(spec) = &scene.study {

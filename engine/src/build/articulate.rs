@@ -7,6 +7,7 @@
 
 use glam::DVec3;
 
+use super::error::BuildError;
 use crate::model::{GROUND, Model};
 
 /// What spacing one joint did.
@@ -29,22 +30,22 @@ pub struct Spacing {
 ///
 /// Errors: the joint does not exist, its parent is ground or has no proximal joint, the two
 /// centres coincide, or `fraction` is not in [0, 1).
-pub fn space_joint(model: &mut Model, joint: &str, fraction: f64) -> Result<Spacing, String> {
+pub fn space_joint(model: &mut Model, joint: &str, fraction: f64) -> Result<Spacing, BuildError> {
     if !(fraction.is_finite() && (0.0..1.0).contains(&fraction)) {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "joint \"{joint}\": spacing must be a fraction of the segment length in [0, 1), got {fraction}"
-        ));
+        )));
     }
     let j = model
         .joints
         .iter()
         .position(|j| j.name == joint)
-        .ok_or_else(|| format!("there is no joint \"{joint}\" to space"))?;
+        .ok_or_else(|| BuildError::Invalid(format!("there is no joint \"{joint}\" to space")))?;
     let segment = model.joints[j].parent.clone();
     if segment == GROUND {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "joint \"{joint}\" hangs from ground, which has no segment length"
-        ));
+        )));
     }
     let proximal = model
         .joints
@@ -52,14 +53,16 @@ pub fn space_joint(model: &mut Model, joint: &str, fraction: f64) -> Result<Spac
         .find(|p| p.child == segment)
         .map(|p| p.child_offset.translation)
         .ok_or_else(|| {
-            format!("segment \"{segment}\" of joint \"{joint}\" has no proximal joint")
+            BuildError::Invalid(format!(
+                "segment \"{segment}\" of joint \"{joint}\" has no proximal joint"
+            ))
         })?;
     let distal: DVec3 = model.joints[j].parent_offset.translation;
     let length = distal.distance(proximal);
     if length.is_nan() || length <= 0.0 {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "joint \"{joint}\": segment \"{segment}\" has coincident proximal and distal joint centres, so no length"
-        ));
+        )));
     }
     let gap = fraction * length;
     model.joints[j].parent_offset.translation += (distal - proximal) / length * gap;

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DAffine3;
 
+use super::error::BuildError;
 use crate::geometry::mesh::{LengthUnit, MeshQuality, TriMesh};
 use crate::geometry::mesh_io::read_mesh;
 
@@ -38,14 +39,17 @@ impl BoneMesh {
         unit: LengthUnit,
         body: Option<String>,
         to_body: Option<DAffine3>,
-    ) -> Result<BoneMesh, String> {
+    ) -> Result<BoneMesh, BuildError> {
         if !path.is_file() {
-            return Err(format!(
-                "mesh \"{label}\" not found (looked for {}); give a path relative to the scene folder",
-                path.display()
-            ));
+            return Err(BuildError::MeshNotFound {
+                label: label.to_string(),
+                path: path.to_path_buf(),
+            });
         }
-        let mut mesh = read_mesh(path).map_err(|e| format!("mesh \"{label}\": {e}"))?;
+        let mut mesh = read_mesh(path).map_err(|source| BuildError::MeshRead {
+            label: label.to_string(),
+            source,
+        })?;
         mesh.scale_to_metres(unit);
         if let Some(x) = to_body {
             for v in &mut mesh.vertices {

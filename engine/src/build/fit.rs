@@ -5,6 +5,7 @@
 use glam::{DMat3, DVec3};
 use serde_json::{Value, json};
 
+use super::error::BuildError;
 use crate::geometry::fit_cylinder::fit_cylinder;
 use crate::geometry::fit_ellipsoid::fit_ellipsoid;
 use crate::geometry::fit_plane::fit_plane;
@@ -149,14 +150,17 @@ pub fn fit_points(
     method: FitMethod,
     label: &str,
     mesh: &str,
-) -> Result<FitRecord, String> {
+) -> Result<FitRecord, BuildError> {
     if method == FitMethod::Geometric && shape != FitShape::Sphere {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "method \"geometric\" applies to spheres only (the {} fit has one method)",
             shape.name()
-        ));
+        )));
     }
-    let err = |e: crate::geometry::least_squares::FitError| format!("{} fit: {e}", shape.name());
+    let err = |source: crate::geometry::FitError| BuildError::Fit {
+        shape: shape.name(),
+        source,
+    };
     let record =
         |method: &str, n_points, rms, geometry, uncertainty, centre_sigma, axis_sigma| FitRecord {
             label: label.to_string(),
@@ -358,6 +362,9 @@ mod tests {
         assert!(fit_points(&p, FitShape::Sphere, FitMethod::Algebraic, "a", "m").is_err());
         let s = sphere_points(DVec3::ZERO, 1.0);
         let e = fit_points(&s, FitShape::Plane, FitMethod::Geometric, "a", "m").unwrap_err();
-        assert!(e.contains("spheres only"), "{e}");
+        assert!(
+            matches!(e, BuildError::Invalid(_)) && e.to_string().contains("spheres only"),
+            "{e}"
+        );
     }
 }

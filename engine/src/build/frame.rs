@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 
+use super::error::BuildError;
 use crate::geometry::acs::{AnatomicalFrame, Axis, AxisSpec, build_frame};
 use crate::kinematics::rotation::body_fixed_xyz_angles;
 use crate::model::Offset;
@@ -30,23 +31,23 @@ pub fn frame_from_axes(
     z: Option<DVec3>,
     y: Option<DVec3>,
     x: Option<DVec3>,
-) -> Result<AnatomicalFrame, String> {
+) -> Result<AnatomicalFrame, BuildError> {
     let given: Vec<(Axis, DVec3)> = [(Axis::Z, z), (Axis::Y, y), (Axis::X, x)]
         .into_iter()
         .filter_map(|(a, d)| d.map(|d| (a, d)))
         .collect();
     if given.len() != 2 {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "a frame needs exactly two of z, y, x (the third completes a right-handed frame); {} given",
             given.len()
-        ));
+        )));
     }
     let spec = |(axis, direction): (Axis, DVec3)| AxisSpec {
         axis,
         direction,
         sign_reference: None,
     };
-    build_frame(origin, spec(given[0]), spec(given[1])).map_err(|e| e.to_string())
+    Ok(build_frame(origin, spec(given[0]), spec(given[1]))?)
 }
 
 /// A frame from three points: origin `a` (unless `origin` is given), z from `a` towards `b`, y
@@ -58,7 +59,7 @@ pub fn frame_from_points(
     a: DVec3,
     b: DVec3,
     c: DVec3,
-) -> Result<AnatomicalFrame, String> {
+) -> Result<AnatomicalFrame, BuildError> {
     frame_from_axes(origin.unwrap_or(a), Some(b - a), Some(c - a), None)
 }
 
@@ -111,7 +112,10 @@ mod tests {
     fn degenerate_frames_are_errors() {
         let e =
             frame_from_axes(DVec3::ZERO, Some(DVec3::Z), Some(DVec3::Z * 3.0), None).unwrap_err();
-        assert!(e.contains("parallel"), "{e}");
+        assert!(
+            matches!(e, BuildError::Frame(_)) && e.to_string().contains("parallel"),
+            "{e}"
+        );
         assert!(frame_from_axes(DVec3::ZERO, Some(DVec3::Z), None, None).is_err());
         assert!(frame_from_axes(DVec3::NAN, Some(DVec3::Z), Some(DVec3::X), None).is_err());
         assert!(frame_from_points(None, DVec3::ZERO, DVec3::X, DVec3::X * 2.0).is_err());

@@ -9,6 +9,7 @@
 
 pub(crate) mod articulate;
 pub(crate) mod bone_mesh;
+pub(crate) mod error;
 pub(crate) mod fit;
 pub(crate) mod frame;
 pub(crate) mod place_joint;
@@ -23,6 +24,7 @@ pub use validation::*;
 
 pub use articulate::{Spacing, space_joint};
 pub use bone_mesh::BoneMesh;
+pub use error::BuildError;
 pub use fit::{FitGeometry, FitMethod, FitRecord, FitShape, fit_points};
 pub use frame::{FrameRecord, frame_from_axes, frame_from_points, frame_offset, offset_frame};
 pub use place_joint::place_joint;

@@ -6,6 +6,7 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
+use super::error::BuildError;
 use super::validation::flexion_axis;
 use crate::kinematics::rotation::body_fixed_xyz_angles;
 use crate::model::{Model, Offset};
@@ -39,23 +40,27 @@ pub fn place_joint(
     centre: DVec3,
     axis: Option<DVec3>,
     child_centre: Option<DVec3>,
-) -> Result<(Offset, Offset), String> {
+) -> Result<(Offset, Offset), BuildError> {
     let j = model
         .joints
         .iter()
         .find(|j| j.name == joint)
-        .ok_or_else(|| format!("there is no joint \"{joint}\" to place"))?;
+        .ok_or_else(|| BuildError::Invalid(format!("there is no joint \"{joint}\" to place")))?;
     if !centre.is_finite() || child_centre.is_some_and(|c| !c.is_finite()) {
-        return Err(format!("joint \"{joint}\": the centres must be finite"));
+        return Err(BuildError::Invalid(format!(
+            "joint \"{joint}\": the centres must be finite"
+        )));
     }
     let p = j.parent_offset.to_affine();
     let mut rotation = p.matrix3;
     if let Some(axis) = axis {
-        let axis = axis
-            .try_normalize()
-            .ok_or_else(|| format!("joint \"{joint}\": the axis is zero or not finite"))?;
+        let axis = axis.try_normalize().ok_or_else(|| {
+            BuildError::Invalid(format!("joint \"{joint}\": the axis is zero or not finite"))
+        })?;
         let current = flexion_axis(j).ok_or_else(|| {
-            format!("joint \"{joint}\" has no driven rotation whose axis a fit could set")
+            BuildError::Invalid(format!(
+                "joint \"{joint}\" has no driven rotation whose axis a fit could set"
+            ))
         })?;
         rotation = align(current, axis) * rotation;
     }

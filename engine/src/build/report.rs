@@ -5,6 +5,7 @@
 use glam::DVec3;
 use serde_json::{Value, json};
 
+use super::error::BuildError;
 use super::fit::{arr, rows};
 use super::validation::Validation;
 use super::{BoneMesh, FitRecord, FrameRecord, MassRecord};
@@ -136,7 +137,7 @@ impl BuildLog {
 
     /// The validation against the reference, when one is declared: the joints placed and the
     /// bodies weighed by the build.
-    pub fn validation(&self, model: &Model) -> Option<Result<Validation, String>> {
+    pub fn validation(&self, model: &Model) -> Option<Result<Validation, BuildError>> {
         let r = self.reference.as_ref()?;
         let joints: Vec<String> = self.joints.iter().map(|j| j.name.clone()).collect();
         let bodies: Vec<String> = self.masses.iter().filter_map(|m| m.body.clone()).collect();

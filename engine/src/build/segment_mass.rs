@@ -5,6 +5,7 @@
 use glam::{DMat3, DVec3};
 
 use super::BoneMesh;
+use super::error::BuildError;
 use crate::geometry::mesh::TriMesh;
 use crate::mass::hull::{
     HullMassEstimate, Macaulay2023Group, macaulay_2023_segment, scaled_hull_estimate,
@@ -31,7 +32,7 @@ pub enum HullScale {
 impl HullScale {
     /// Parses "sellers2012", "macaulay2023:bird" / "macaulay2023:sauropsid" (with `segment`) or a
     /// number.
-    pub fn parse(text: &str, segment: Option<&str>) -> Result<HullScale, String> {
+    pub fn parse(text: &str, segment: Option<&str>) -> Result<HullScale, BuildError> {
         if text == "sellers2012" {
             return Ok(HullScale::Sellers2012);
         }
@@ -40,23 +41,26 @@ impl HullScale {
                 "bird" => Macaulay2023Group::Bird,
                 "sauropsid" | "non_avian_sauropsid" => Macaulay2023Group::NonAvianSauropsid,
                 other => {
-                    return Err(format!(
+                    return Err(BuildError::Invalid(format!(
                         "scale \"macaulay2023:{other}\": the groups are bird and sauropsid"
-                    ));
+                    )));
                 }
             };
             let segment = segment.ok_or_else(|| {
-                "scale \"macaulay2023:…\" needs a 'segment' (thigh, shank, metatarsus, pes, torso, …)"
-                    .to_string()
+                BuildError::Invalid(
+                    "scale \"macaulay2023:…\" needs a 'segment' (thigh, shank, metatarsus, pes, \
+                     torso, …)"
+                        .to_string(),
+                )
             })?;
             return Ok(HullScale::Macaulay2023 {
                 group,
                 segment: segment.to_string(),
             });
         }
-        Err(format!(
+        Err(BuildError::Invalid(format!(
             "scale \"{text}\" is unknown; use \"sellers2012\", \"macaulay2023:bird\", \"macaulay2023:sauropsid\" or a number"
-        ))
+        )))
     }
 
     fn describe(&self) -> String {
@@ -89,18 +93,18 @@ pub struct MassRecord {
     pub range: Option<[f64; 2]>,
 }
 
-fn check_density(density: f64, range: Option<[f64; 2]>) -> Result<(), String> {
+fn check_density(density: f64, range: Option<[f64; 2]>) -> Result<(), BuildError> {
     if !(density.is_finite() && density > 0.0) {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "density must be a positive number of kg/m³, got {density}"
-        ));
+        )));
     }
     if let Some([lo, hi]) = range
         && !(lo.is_finite() && hi.is_finite() && 0.0 < lo && lo <= density && density <= hi)
     {
-        return Err(format!(
+        return Err(BuildError::Invalid(format!(
             "density_range [{lo}, {hi}] must be positive and bracket the density {density}"
-        ));
+        )));
     }
     Ok(())
 }
@@ -129,8 +133,8 @@ pub fn closed_mesh_mass(
     mesh: &TriMesh,
     density: f64,
     repair_orientation: bool,
-) -> Result<(MassProperties, Vec<String>), String> {
-    let (welded, weld) = mesh.weld(0.0).map_err(|e| e.to_string())?;
+) -> Result<(MassProperties, Vec<String>), BuildError> {
+    let (welded, weld) = mesh.weld(0.0)?;
     let mut notes = Vec::new();
     if weld.merged_vertices > 0 {
         notes.push(format!(
@@ -146,13 +150,13 @@ pub fn closed_mesh_mass(
     }
     let mut triangles = welded.triangles.clone();
     if repair_orientation {
-        let r = orient_consistently(&welded.vertices, &triangles).map_err(|e| e.to_string())?;
+        let r = orient_consistently(&welded.vertices, &triangles)?;
         if r.flipped > 0 {
             notes.push(format!("reversed the winding of {} triangles", r.flipped));
         }
         triangles = r.triangles;
     }
-    let p = mass_properties(&welded.vertices, &triangles, density).map_err(|e| e.to_string())?;
+    let p = mass_properties(&welded.vertices, &triangles, density)?;
     Ok((p, notes))
 }
 
@@ -165,19 +169,19 @@ pub fn mass_from_mesh(
     mesh: &BoneMesh,
     density: f64,
     range: Option<[f64; 2]>,
-) -> Result<MassRecord, String> {
+) -> Result<MassRecord, BuildError> {
     check_density(density, range)?;
     let (p, _) = closed_mesh_mass(&mesh.mesh, density, false).map_err(|e| {
         let defects = mesh.defects();
-        format!(
-            "mesh \"{}\" does not enclose a solid ({e}){}; close it, or use mass_from_hull",
-            mesh.label,
-            if defects.is_empty() {
+        BuildError::NotClosed {
+            label: mesh.label.clone(),
+            defects: if defects.is_empty() {
                 String::new()
             } else {
                 format!(": {}", defects.join("; "))
-            }
-        )
+            },
+            source: Box::new(e),
+        }
     })?;
     Ok(record(
         p,
@@ -195,10 +199,12 @@ pub fn mass_from_hull(
     density: f64,
     scale: &HullScale,
     range: Option<[f64; 2]>,
-) -> Result<MassRecord, String> {
+) -> Result<MassRecord, BuildError> {
     check_density(density, range)?;
     if meshes.is_empty() {
-        return Err("mass_from_hull needs at least one mesh".into());
+        return Err(BuildError::Invalid(
+            "mass_from_hull needs at least one mesh".into(),
+        ));
     }
     let points: Vec<DVec3> = meshes
         .iter()
@@ -211,7 +217,10 @@ pub fn mass_from_hull(
         }
         HullScale::Factor(f) => scaled_hull_estimate(&points, density, *f),
     };
-    let e = e.map_err(|e| format!("hull of {}: {e}", labels(meshes)))?;
+    let e = e.map_err(|source| BuildError::Hull {
+        meshes: labels(meshes),
+        source,
+    })?;
     Ok(record(
         e.estimate,
         format!(
@@ -237,13 +246,16 @@ pub fn subtract_cavity_meshes(
     solid: &MassRecord,
     cavities: &[&BoneMesh],
     displaced_density: f64,
-) -> Result<MassRecord, String> {
+) -> Result<MassRecord, BuildError> {
     let cav: Vec<MassProperties> = cavities
         .iter()
         .map(|m| {
             closed_mesh_mass(&m.mesh, displaced_density, false)
                 .map(|(p, _)| p)
-                .map_err(|e| format!("cavity mesh \"{}\": {e}", m.label))
+                .map_err(|e| BuildError::Cavity {
+                    label: m.label.clone(),
+                    source: Box::new(e),
+                })
         })
         .collect::<Result<_, _>>()?;
     let whole = MassProperties {
@@ -252,8 +264,7 @@ pub fn subtract_cavity_meshes(
         com: solid.com,
         inertia_about_com: solid.inertia,
     };
-    let p = crate::mass::cavity::subtract_cavities(&whole, &cav, displaced_density)
-        .map_err(|e| e.to_string())?;
+    let p = crate::mass::cavity::subtract_cavities(&whole, &cav, displaced_density)?;
     Ok(MassRecord {
         body: None,
         method: format!(
@@ -335,7 +346,10 @@ mod tests {
         c.mesh.triangles.pop();
         let c = BoneMesh::from_mesh("open", Path::new("o.stl"), None, c.mesh);
         let e = mass_from_mesh(&c, 1000.0, None).unwrap_err();
-        assert!(e.contains("open") && e.contains("mass_from_hull"), "{e}");
+        assert!(matches!(e, BuildError::NotClosed { .. }), "{e}");
+        let m = e.to_string();
+        assert!(m.contains("open") && m.contains("mass_from_hull"), "{m}");
+        assert!(std::error::Error::source(&e).is_some());
         assert!(mass_from_mesh(&cube(0.1), -1.0, None).is_err());
         assert!(mass_from_mesh(&cube(0.1), 1000.0, Some([1100.0, 1200.0])).is_err());
         assert!(HullScale::parse("macaulay2023:bird", None).is_err());

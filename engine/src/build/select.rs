@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 
+use super::error::BuildError;
 use crate::geometry::mesh::TriMesh;
 
 /// One selection rule. Lengths in the mesh's coordinates (m for a [`super::BoneMesh`]).
@@ -61,19 +62,21 @@ impl SelectionRule {
     }
 
     /// Checks the rule's numbers (finite, positive radius, non-zero directions, angle range).
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), BuildError> {
         let finite = |p: DVec3, what: &str| {
             if p.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{what} {p} is not finite"))
+                Err(BuildError::Invalid(format!("{what} {p} is not finite")))
             }
         };
         match self {
             SelectionRule::Sphere { centre, radius } => {
                 finite(*centre, "sphere centre")?;
                 if !(radius.is_finite() && *radius > 0.0) {
-                    return Err(format!("sphere radius must be > 0, got {radius}"));
+                    return Err(BuildError::Invalid(format!(
+                        "sphere radius must be > 0, got {radius}"
+                    )));
                 }
             }
             SelectionRule::Box { min, max } => {
@@ -83,19 +86,23 @@ impl SelectionRule {
             SelectionRule::Normal { direction, max_deg } => {
                 finite(*direction, "normal direction")?;
                 if direction.length_squared() == 0.0 {
-                    return Err("normal direction must not be the zero vector".into());
+                    return Err(BuildError::Invalid(
+                        "normal direction must not be the zero vector".into(),
+                    ));
                 }
                 if !(max_deg.is_finite() && (0.0..=180.0).contains(max_deg)) {
-                    return Err(format!(
+                    return Err(BuildError::Invalid(format!(
                         "normal cone angle must be in [0, 180] degrees, got {max_deg}"
-                    ));
+                    )));
                 }
             }
             SelectionRule::Plane { point, normal } => {
                 finite(*point, "plane point")?;
                 finite(*normal, "plane normal")?;
                 if normal.length_squared() == 0.0 {
-                    return Err("plane normal must not be the zero vector".into());
+                    return Err(BuildError::Invalid(
+                        "plane normal must not be the zero vector".into(),
+                    ));
                 }
             }
             SelectionRule::Vertices(_) | SelectionRule::Group(_) => {}
@@ -108,7 +115,7 @@ impl SelectionRule {
 ///
 /// Errors: a rule has bad numbers, an index is out of range, a group does not exist, or the
 /// selection is empty (the message says which rule emptied it).
-pub fn select(mesh: &TriMesh, rules: &[SelectionRule]) -> Result<Vec<u32>, String> {
+pub fn select(mesh: &TriMesh, rules: &[SelectionRule]) -> Result<Vec<u32>, BuildError> {
     let n = mesh.vertices.len();
     let mut keep = vec![true; n];
     let mut normals: Option<Vec<DVec3>> = None;
@@ -130,7 +137,9 @@ pub fn select(mesh: &TriMesh, rules: &[SelectionRule]) -> Result<Vec<u32>, Strin
             SelectionRule::Vertices(indices) => {
                 for &i in indices {
                     let slot = mask.get_mut(i as usize).ok_or_else(|| {
-                        format!("vertex index {i} is out of range (the mesh has {n} vertices)")
+                        BuildError::Invalid(format!(
+                            "vertex index {i} is out of range (the mesh has {n} vertices)"
+                        ))
                     })?;
                     *slot = true;
                 }
@@ -138,14 +147,14 @@ pub fn select(mesh: &TriMesh, rules: &[SelectionRule]) -> Result<Vec<u32>, Strin
             SelectionRule::Group(name) => {
                 let tris = mesh.group(name).ok_or_else(|| {
                     let known: Vec<&str> = mesh.groups.iter().map(|(g, _)| g.as_str()).collect();
-                    format!(
+                    BuildError::Invalid(format!(
                         "the mesh has no group {name:?} (groups: {})",
                         if known.is_empty() {
                             "none".to_string()
                         } else {
                             known.join(", ")
                         }
-                    )
+                    ))
                 })?;
                 for &t in tris {
                     if let Some(tri) = mesh.triangles.get(t as usize) {
@@ -175,29 +184,31 @@ pub fn select(mesh: &TriMesh, rules: &[SelectionRule]) -> Result<Vec<u32>, Strin
             *k &= m;
         }
         if !keep.iter().any(|k| *k) {
-            return Err(format!(
+            return Err(BuildError::Invalid(format!(
                 "the selection is empty (no vertices left after {}); check the rule's numbers against the mesh's coordinates",
                 rule.describe()
-            ));
+            )));
         }
     }
     if n == 0 {
-        return Err("the mesh has no vertices".into());
+        return Err(BuildError::Invalid("the mesh has no vertices".into()));
     }
     Ok((0..n as u32).filter(|&i| keep[i as usize]).collect())
 }
 
 /// The mean of the selected vertex positions (m). `indices` must be valid and non-empty.
-pub fn centroid(mesh: &TriMesh, indices: &[u32]) -> Result<DVec3, String> {
+pub fn centroid(mesh: &TriMesh, indices: &[u32]) -> Result<DVec3, BuildError> {
     if indices.is_empty() {
-        return Err("the centroid of an empty selection is undefined".into());
+        return Err(BuildError::Invalid(
+            "the centroid of an empty selection is undefined".into(),
+        ));
     }
     let mut sum = DVec3::ZERO;
     for &i in indices {
         sum += *mesh
             .vertices
             .get(i as usize)
-            .ok_or_else(|| format!("vertex index {i} is out of range"))?;
+            .ok_or_else(|| BuildError::Invalid(format!("vertex index {i} is out of range")))?;
     }
     Ok(sum / indices.len() as f64)
 }
@@ -259,7 +270,12 @@ mod tests {
             direction: -DVec3::Z,
             max_deg: 10.0,
         };
-        assert!(select(&m, &[down]).unwrap_err().contains("empty"));
+        assert!(
+            select(&m, &[down])
+                .unwrap_err()
+                .to_string()
+                .contains("empty")
+        );
         let ball = SelectionRule::Sphere {
             centre: DVec3::new(0.5, 0.5, 0.0),
             radius: 0.5,

@@ -6,6 +6,7 @@
 
 use glam::{DMat3, DVec3};
 
+use super::error::BuildError;
 use crate::loads::whole_body_com;
 use crate::model::validate::build_tree;
 use crate::model::{Joint, Model};
@@ -94,22 +95,23 @@ pub fn flexion_axis(joint: &Joint) -> Option<DVec3> {
         .map(|a| r * a.axis.normalize())
 }
 
-fn find_joint<'m>(m: &'m Model, name: &str) -> Result<&'m Joint, String> {
-    m.joints
-        .iter()
-        .find(|j| j.name == name)
-        .ok_or_else(|| format!("validation: joint \"{name}\" is not in {}", m.name))
+fn find_joint<'m>(m: &'m Model, name: &str) -> Result<&'m Joint, BuildError> {
+    m.joints.iter().find(|j| j.name == name).ok_or_else(|| {
+        BuildError::Invalid(format!("validation: joint \"{name}\" is not in {}", m.name))
+    })
 }
 
-fn find_body<'m>(m: &'m Model, name: &str) -> Result<&'m crate::model::Body, String> {
-    m.bodies
-        .iter()
-        .find(|b| b.name == name)
-        .ok_or_else(|| format!("validation: body \"{name}\" is not in {}", m.name))
+fn find_body<'m>(m: &'m Model, name: &str) -> Result<&'m crate::model::Body, BuildError> {
+    m.bodies.iter().find(|b| b.name == name).ok_or_else(|| {
+        BuildError::Invalid(format!("validation: body \"{name}\" is not in {}", m.name))
+    })
 }
 
-fn default_com(model: &Model) -> Result<DVec3, String> {
-    let tree = build_tree(model).map_err(|e| format!("{}: {e}", model.name))?;
+fn default_com(model: &Model) -> Result<DVec3, BuildError> {
+    let tree = build_tree(model).map_err(|source| BuildError::Tree {
+        model: model.name.clone(),
+        source,
+    })?;
     let mut q: Vec<f64> = model.coordinates.iter().map(|c| c.default).collect();
     tree.apply_couplers(&mut q);
     let poses = tree.poses(&q);
@@ -126,7 +128,7 @@ pub fn validate_against(
     reference_label: &str,
     joints: &[String],
     bodies: &[String],
-) -> Result<Validation, String> {
+) -> Result<Validation, BuildError> {
     let mut out = Validation {
         reference: reference_label.to_string(),
         ..Validation::default()
@@ -140,9 +142,9 @@ pub fn validate_against(
         let angle = match (flexion_axis(a), flexion_axis(b)) {
             (Some(u), Some(v)) => u.dot(v).abs().clamp(0.0, 1.0).acos().to_degrees(),
             _ => {
-                return Err(format!(
+                return Err(BuildError::Invalid(format!(
                     "validation: joint \"{name}\" has no driven rotation axis to compare"
-                ));
+                )));
             }
         };
         out.joints.push(JointError {

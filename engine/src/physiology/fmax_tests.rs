@@ -128,8 +128,7 @@ fn variant4_on_synthetic_extant_data_with_known_answer() {
     let n = pts.len() as f64;
     let mean_m = (25.0 * 0.03 + 0.014 + 0.016 + 0.015) / n;
     let mean_l = (25.0 * 0.20 + 0.184 + 0.186 + 0.183) / n;
-    let avg =
-        data_driven_average("TEST", &pts, AlphaChoice::Radius(f64::INFINITY), 1e-9).unwrap();
+    let avg = data_driven_average("TEST", &pts, AlphaChoice::Radius(f64::INFINITY), 1e-9).unwrap();
     assert!((avg.mean.m_star - mean_m).abs() < 1e-12);
     assert!((avg.mean.l_star - mean_l).abs() < 1e-12);
     assert!((avg.inscribed_radius - 0.02).abs() < 1e-8, "{avg:?}");

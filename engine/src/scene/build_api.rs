@@ -556,7 +556,8 @@ pub fn register_build(
                 },
             };
             let to_body = carried.map(|m| m.offset.to_affine());
-            let mesh = BoneMesh::load(&path, file, unit, body, to_body)?;
+            let mesh =
+                BoneMesh::load(&path, file, unit, body, to_body).map_err(|e| e.to_string())?;
             b.borrow_mut().build.add_mesh(&mesh);
             Ok(MeshValue(Rc::new(mesh)))
         };
