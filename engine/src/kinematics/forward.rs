@@ -66,6 +66,14 @@ pub struct KinematicTree {
     /// Original index (as given to [`KinematicTree::new`]) of each joint in `joints`.
     order: Vec<usize>,
     couplers: Vec<CoordinateCoupler>,
+    /// Per joint (topological order): X_child,M⁻¹, and the coordinates its transform reads.
+    child_offset_inverse: Vec<DAffine3>,
+    own: Vec<Vec<usize>>,
+    /// Per body: the coordinates on its chain from ground (sorted), before couplers.
+    chain: Vec<Vec<usize>>,
+    /// Per body: the coordinates whose pose-partial column can be non-zero (sorted): the chain
+    /// plus, for every coupler whose dependent is in it, the independent.
+    dependence: Vec<Vec<usize>>,
 }
 
 impl KinematicTree {
@@ -131,14 +139,43 @@ impl KinematicTree {
                 return Err(TreeError::NotConnected(remaining));
             }
         }
-        let sorted = order.iter().map(|&j| joints[j].clone()).collect();
+        let sorted: Vec<TreeJoint> = order.iter().map(|&j| joints[j].clone()).collect();
+        let own: Vec<Vec<usize>> = sorted.iter().map(|j| j.transform.coordinates()).collect();
+        let mut chain = vec![Vec::new(); body_count];
+        for (joint, own) in sorted.iter().zip(&own) {
+            let mut c = chain[joint.parent].clone();
+            c.extend_from_slice(own);
+            c.sort_unstable();
+            c.dedup();
+            chain[joint.child] = c;
+        }
+        let mut dependence = chain.clone();
+        for d in &mut dependence {
+            for c in &couplers {
+                if d.contains(&c.dependent) && !d.contains(&c.independent) {
+                    d.push(c.independent);
+                }
+            }
+            d.sort_unstable();
+        }
         Ok(KinematicTree {
             body_count,
             coordinate_count,
+            child_offset_inverse: sorted.iter().map(|j| j.child_offset.inverse()).collect(),
             joints: sorted,
             order,
             couplers,
+            own,
+            chain,
+            dependence,
         })
+    }
+
+    /// The coordinates (sorted indices) whose column of [`KinematicTree::pose_partials`] can be
+    /// non-zero for `body`: those of the joints between ground and the body, plus the independent
+    /// coordinate of every coupler whose dependent is among them. Every other column is zero.
+    pub fn body_dependence(&self, body: usize) -> &[usize] {
+        &self.dependence[body]
     }
 
     /// Number of bodies including ground.
@@ -173,28 +210,57 @@ impl KinematicTree {
     /// [`KinematicTree::apply_couplers`]).
     pub fn poses(&self, q: &[f64]) -> Vec<DAffine3> {
         let mut poses = vec![DAffine3::IDENTITY; self.body_count];
-        for joint in &self.joints {
-            poses[joint.child] = poses[joint.parent] * joint_local(joint, q);
+        for (j, joint) in self.joints.iter().enumerate() {
+            poses[joint.child] = poses[joint.parent] * self.joint_local(j, q);
         }
         poses
     }
 
     /// d(X_G,body)/dq_k for every body and coordinate: `result[body][k]`. With couplers, the
     /// column of an independent coordinate is the total derivative (its dependents follow).
+    /// Only the columns of [`KinematicTree::body_dependence`] are computed; the others are zero.
     pub fn pose_partials(&self, q: &[f64], poses: &[DAffine3]) -> Vec<Vec<AffineDerivative>> {
+        let mut d = Vec::new();
+        self.pose_partials_into(q, poses, &mut d);
+        d
+    }
+
+    /// [`KinematicTree::pose_partials`] into `d`, reusing its storage: `d` is reshaped to
+    /// bodies × coordinates (zeros) when it has another shape, and afterwards only the columns
+    /// of [`KinematicTree::body_dependence`] are written (the others are zero and stay so).
+    /// Inputs: resolved coordinates `q` (rad or m) and the poses of [`KinematicTree::poses`].
+    pub fn pose_partials_into(
+        &self,
+        q: &[f64],
+        poses: &[DAffine3],
+        d: &mut Vec<Vec<AffineDerivative>>,
+    ) {
         let n = self.coordinate_count;
-        let mut d = vec![vec![AffineDerivative::ZERO; n]; self.body_count];
-        for joint in &self.joints {
-            let local = joint_local(joint, q);
-            let own = joint.transform.coordinates();
-            let parent_partials = d[joint.parent].clone();
-            for (k, (dchild, dparent)) in
-                d[joint.child].iter_mut().zip(&parent_partials).enumerate()
-            {
+        if d.len() != self.body_count || d.iter().any(|b| b.len() != n) {
+            *d = vec![vec![AffineDerivative::ZERO; n]; self.body_count];
+        }
+        for (j, joint) in self.joints.iter().enumerate() {
+            let local = self.joint_local(j, q);
+            let own = &self.own[j];
+            let rotations = joint.transform.rotations(q);
+            let right = self.child_offset_inverse[j];
+            let left = joint.parent_offset;
+            let (parent, child) = if joint.parent < joint.child {
+                let (a, b) = d.split_at_mut(joint.child);
+                (&a[joint.parent], &mut b[0])
+            } else {
+                let (a, b) = d.split_at_mut(joint.parent);
+                (&b[0], &mut a[joint.child])
+            };
+            let chain = &self.chain[joint.child];
+            for &k in &self.dependence[joint.child] {
+                if chain.binary_search(&k).is_err() {
+                    // Only a coupler's chain rule below writes this column.
+                    child[k] = AffineDerivative::ZERO;
+                    continue;
+                }
                 let dlocal = if own.contains(&k) {
-                    let dfm = joint.transform.partial(q, k);
-                    let left = joint.parent_offset;
-                    let right = joint.child_offset.inverse();
+                    let dfm = joint.transform.partial_with(&rotations, q, k);
                     AffineDerivative {
                         matrix: left.matrix3 * dfm.matrix * right.matrix3,
                         translation: left.matrix3
@@ -203,26 +269,30 @@ impl KinematicTree {
                 } else {
                     AffineDerivative::ZERO
                 };
-                *dchild = AffineDerivative::product(&poses[joint.parent], dparent, &local, &dlocal);
+                child[k] =
+                    AffineDerivative::product(&poses[joint.parent], &parent[k], &local, &dlocal);
             }
         }
         // Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep.
         for c in &self.couplers {
             let slope = c.function.value_and_slope(q[c.independent]).1;
-            for body in d.iter_mut() {
+            for (body, dependence) in d.iter_mut().zip(&self.dependence) {
+                if dependence.binary_search(&c.dependent).is_err() {
+                    continue;
+                }
                 let dep = body[c.dependent];
                 let ind = &mut body[c.independent];
                 ind.matrix += dep.matrix * slope;
                 ind.translation += dep.translation * slope;
             }
         }
-        d
     }
-}
 
-/// X_parent,child = X_parent,F · X_FM(q) · X_child,M⁻¹.
-fn joint_local(joint: &TreeJoint, q: &[f64]) -> DAffine3 {
-    joint.parent_offset * joint.transform.pose(q) * joint.child_offset.inverse()
+    /// X_parent,child = X_parent,F · X_FM(q) · X_child,M⁻¹ of joint `j` (topological order).
+    fn joint_local(&self, j: usize, q: &[f64]) -> DAffine3 {
+        let joint = &self.joints[j];
+        joint.parent_offset * joint.transform.pose(q) * self.child_offset_inverse[j]
+    }
 }
 
 #[cfg(test)]
@@ -283,15 +353,18 @@ mod tests {
 
     #[test]
     fn offsets_and_couplers_give_total_derivatives() {
-        let mut tree = two_link();
-        tree.couplers.push(CoordinateCoupler {
+        let two = two_link();
+        let joints = two.joints().map(|(_, j)| j.clone()).collect();
+        let coupler = CoordinateCoupler {
             dependent: 1,
             independent: 0,
             function: CoordinateFunction::Linear {
                 slope: -0.5,
                 intercept: 0.1,
             },
-        });
+        };
+        let tree = KinematicTree::new(3, 2, joints, vec![coupler]).unwrap();
+        assert_eq!(tree.body_dependence(2), &[0, 1]);
         let mut q = [0.3, 0.0];
         tree.apply_couplers(&mut q);
         assert!((q[1] - (0.1 - 0.15)).abs() < 1e-15);

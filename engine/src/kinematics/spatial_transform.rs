@@ -148,13 +148,22 @@ impl SpatialTransform {
         }
     }
 
+    /// The three rotation factors R(s_i, a_i) at `q` (the rotation of [`SpatialTransform::pose`]
+    /// is their product).
+    pub fn rotations(&self, q: &[f64]) -> [DMat3; 3] {
+        self.rotations
+            .each_ref()
+            .map(|a| rotation_about(a.axis, a.value(q)))
+    }
+
     /// ∂X_FM/∂q_k (analytic: dR(s,a)/ds = [a]×·R(s,a), chained through the three rotations).
     pub fn partial(&self, q: &[f64], k: usize) -> AffineDerivative {
-        let rot: Vec<DMat3> = self
-            .rotations
-            .iter()
-            .map(|a| rotation_about(a.axis, a.value(q)))
-            .collect();
+        self.partial_with(&self.rotations(q), q, k)
+    }
+
+    /// [`SpatialTransform::partial`] given the rotation factors `rot` of
+    /// [`SpatialTransform::rotations`] at the same `q` (computed once for all coordinates).
+    pub fn partial_with(&self, rot: &[DMat3; 3], q: &[f64], k: usize) -> AffineDerivative {
         let mut dr = DMat3::ZERO;
         for (i, a) in self.rotations.iter().enumerate() {
             let ds = a.partial(q, k);

@@ -70,6 +70,20 @@ struct CompiledWrap {
 struct CompiledMuscle {
     points: Vec<CompiledPoint>,
     wraps: Vec<CompiledWrap>,
+    /// The coordinates (sorted) the muscle can have a moment arm about: the pose dependence of
+    /// every body its points and wraps are on, and the coordinates of its moving points. Every
+    /// other moment arm is exactly zero.
+    coordinates: Vec<usize>,
+}
+
+/// Reusable buffers of one muscle's path assembly (no allocation once they have grown).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct MuscleWork {
+    pub(crate) points: Vec<CurrentPoint>,
+    pub(crate) arcs: Vec<Vec<DVec3>>,
+    pub(crate) status: Vec<WrapStatus>,
+    pub(crate) wrap_lengths: Vec<f64>,
+    order: Vec<usize>,
 }
 
 /// Where a current path point comes from.
@@ -239,7 +253,24 @@ impl PathModel {
                     range: (s, e),
                 });
             }
-            muscles.push(CompiledMuscle { points, wraps });
+            let mut coordinates: Vec<usize> = points
+                .iter()
+                .map(|p| p.body)
+                .chain(wraps.iter().map(|w| w.body))
+                .flat_map(|b| tree.body_dependence(b).iter().copied())
+                .collect();
+            for p in &points {
+                if let CompiledKind::Moving(comps) = &p.kind {
+                    coordinates.extend(comps.iter().flatten().map(|(k, _, _)| *k));
+                }
+            }
+            coordinates.sort_unstable();
+            coordinates.dedup();
+            muscles.push(CompiledMuscle {
+                points,
+                wraps,
+                coordinates,
+            });
         }
         Ok(PathModel {
             tree,
@@ -259,14 +290,26 @@ impl PathModel {
         &self.names
     }
 
+    /// Number of compiled muscles.
+    pub fn muscle_count(&self) -> usize {
+        self.muscles.len()
+    }
+
+    /// The coordinates (sorted indices) muscle `i` can have a moment arm about; its moment arm
+    /// about every other coordinate is exactly zero.
+    pub fn muscle_coordinates(&self, i: usize) -> &[usize] {
+        &self.muscles[i].coordinates
+    }
+
     /// Evaluates every muscle at coordinates `q` (dependent coordinates are resolved here).
     pub fn evaluate(&self, q: &[f64], history: &mut WrapHistory) -> Vec<MusclePathResult> {
         let mut q = q.to_vec();
         self.tree.apply_couplers(&mut q);
         let poses = self.tree.poses(&q);
         let partials = self.tree.pose_partials(&q, &poses);
+        let mut work = MuscleWork::default();
         (0..self.muscles.len())
-            .map(|i| self.evaluate_muscle(i, &q, &poses, &partials, history))
+            .map(|i| self.evaluate_muscle_with(i, &q, &poses, &partials, history, &mut work))
             .collect()
     }
 
@@ -279,26 +322,66 @@ impl PathModel {
         partials: &[Vec<AffineDerivative>],
         history: &mut WrapHistory,
     ) -> MusclePathResult {
-        let m = &self.muscles[i];
-        let mut previous = history
-            .previous
-            .get(i)
-            .cloned()
-            .unwrap_or_else(|| vec![None; m.wraps.len()]);
-        previous.resize(m.wraps.len(), None);
-        let (points, arcs, status, wrap_lengths) = self.assemble(m, q, poses, &mut previous);
-        if let Some(h) = history.previous.get_mut(i) {
-            *h = previous;
-        }
-        let length = path_length(&points, &wrap_lengths);
-        let moment_arms = self.virtual_work_moment_arms(m, &points, q, poses, partials);
+        self.evaluate_muscle_with(
+            i,
+            q,
+            poses,
+            partials,
+            history,
+            &mut MuscleWork::default(),
+        )
+    }
+
+    /// [`PathModel::evaluate_muscle`] with the caller's assembly buffers.
+    fn evaluate_muscle_with(
+        &self,
+        i: usize,
+        q: &[f64],
+        poses: &[DAffine3],
+        partials: &[Vec<AffineDerivative>],
+        history: &mut WrapHistory,
+        work: &mut MuscleWork,
+    ) -> MusclePathResult {
+        let mut moment_arms = vec![0.0; self.tree.coordinate_count()];
+        let length =
+            self.muscle_values(i, q, poses, partials, history, work, true, &mut moment_arms);
         MusclePathResult {
             length,
-            points,
-            arcs,
-            wrap_status: status,
+            points: work.points.clone(),
+            arcs: std::mem::take(&mut work.arcs),
+            wrap_status: work.status.clone(),
             moment_arms,
         }
+    }
+
+    /// The path of muscle `i` assembled into `work` (display arcs only when `arcs`), its
+    /// length (m, returned) and its moment arms about every coordinate into `moment_arms`
+    /// (length = coordinate count; entries outside [`PathModel::muscle_coordinates`] are set to
+    /// zero). Inputs: resolved coordinates, body poses and pose partials at them; `history` is
+    /// read and updated for muscle `i` (left alone when it has no entry for `i`).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn muscle_values(
+        &self,
+        i: usize,
+        q: &[f64],
+        poses: &[DAffine3],
+        partials: &[Vec<AffineDerivative>],
+        history: &mut WrapHistory,
+        work: &mut MuscleWork,
+        arcs: bool,
+        moment_arms: &mut [f64],
+    ) -> f64 {
+        let m = &self.muscles[i];
+        match history.previous.get_mut(i) {
+            Some(previous) => {
+                previous.resize(m.wraps.len(), None);
+                self.assemble(m, q, poses, previous, work, arcs);
+            }
+            None => self.assemble(m, q, poses, &mut vec![None; m.wraps.len()], work, arcs),
+        }
+        let length = path_length(&work.points, &work.wrap_lengths);
+        self.virtual_work_moment_arms(m, &work.points, q, poses, partials, moment_arms);
+        length
     }
 
     /// Length of muscle `i` at `q` without touching `history` (for finite differences).
@@ -313,25 +396,37 @@ impl PathModel {
             .cloned()
             .unwrap_or_else(|| vec![None; m.wraps.len()]);
         previous.resize(m.wraps.len(), None);
-        let (points, _, _, wrap_lengths) = self.assemble(m, &q, &poses, &mut previous);
-        path_length(&points, &wrap_lengths)
+        let mut work = MuscleWork::default();
+        self.assemble(m, &q, &poses, &mut previous, &mut work, false);
+        path_length(&work.points, &work.wrap_lengths)
     }
 
-    /// Active defined points, then wrapping (docs/algorithms.md §A2 step 2).
-    #[allow(clippy::type_complexity)]
+    /// Active defined points, then wrapping (docs/algorithms.md §A2 step 2), into `work`'s
+    /// points, statuses and wrap lengths; the display arcs only when `want_arcs` (else empty).
     fn assemble(
         &self,
         m: &CompiledMuscle,
         q: &[f64],
         poses: &[DAffine3],
         previous: &mut [Option<WrapResult>],
-    ) -> (
-        Vec<CurrentPoint>,
-        Vec<Vec<DVec3>>,
-        Vec<WrapStatus>,
-        Vec<f64>,
+        work: &mut MuscleWork,
+        want_arcs: bool,
     ) {
-        let mut points: Vec<CurrentPoint> = Vec::with_capacity(m.points.len() + 2 * m.wraps.len());
+        let nw = m.wraps.len();
+        let MuscleWork {
+            points,
+            arcs,
+            status,
+            wrap_lengths,
+            order,
+        } = work;
+        points.clear();
+        arcs.iter_mut().for_each(Vec::clear);
+        arcs.resize(nw, Vec::new());
+        status.clear();
+        status.resize(nw, WrapStatus::NoWrap);
+        wrap_lengths.clear();
+        wrap_lengths.resize(nw, 0.0);
         for (d, p) in m.points.iter().enumerate() {
             let local = match &p.kind {
                 CompiledKind::Fixed => p.location,
@@ -352,18 +447,15 @@ impl PathModel {
                 source: PointSource::Defined(d),
             });
         }
-        let nw = m.wraps.len();
-        let mut arcs = vec![Vec::new(); nw];
-        let mut status = vec![WrapStatus::NoWrap; nw];
-        let mut wrap_lengths = vec![0.0; nw];
         if nw == 0 {
-            return (points, arcs, status, wrap_lengths);
+            return;
         }
-        let mut order: Vec<usize> = (0..nw).collect();
+        order.clear();
+        order.extend(0..nw);
         let passes = if nw == 1 { 1 } else { MULTI_WRAP_PASSES };
         let mut last_length = f64::INFINITY;
         for pass in 0..passes {
-            for &w in &order {
+            for &w in order.iter() {
                 let wrap = &m.wraps[w];
                 points.retain(
                     |p| !matches!(p.source, PointSource::WrapTangent { wrap, .. } if wrap == w),
@@ -447,11 +539,9 @@ impl PathModel {
                     };
                     points.insert(s + 1, r2);
                     points.insert(s + 1, r1);
-                    arcs[w] = result
-                        .surface_points
-                        .iter()
-                        .map(|p| x_gw.transform_point3(*p))
-                        .collect();
+                    if want_arcs {
+                        arcs[w].extend(result.surface_points.iter().map(|p| x_gw.transform_point3(*p)));
+                    }
                     wrap_lengths[w] = result.wrap_length;
                     previous[w] = Some(result);
                 }
@@ -463,14 +553,13 @@ impl PathModel {
                 {
                     order.swap(0, 1);
                 }
-                let length = path_length(&points, &wrap_lengths);
+                let length = path_length(points, wrap_lengths);
                 if (length - last_length).abs() < MULTI_WRAP_TOLERANCE {
                     break;
                 }
                 last_length = length;
             }
         }
-        (points, arcs, status, wrap_lengths)
     }
 
     /// Wraps p1→p2 (wrap frame, m) over `w` with the algorithm of the model's mode.
@@ -491,9 +580,11 @@ impl PathModel {
         w.shape.wrap(self.mode, p1, p2, &context)
     }
 
-    /// r_k = Σ_segments (unit tension forces) · ∂p/∂q_k (docs/algorithms.md §A8). Each straight segment
-    /// a→b between different bodies pulls a towards b and b towards a; tangent points are fixed on
-    /// the wrap body, moving points add their own ∂location/∂q.
+    /// r_k = Σ_segments (unit tension forces) · ∂p/∂q_k (docs/algorithms.md §A8), into `r`
+    /// (length = coordinate count). Each straight segment a→b between different bodies pulls a
+    /// towards b and b towards a; tangent points are fixed on the wrap body, moving points add
+    /// their own ∂location/∂q. Only the muscle's own coordinates are summed (every other column
+    /// of its bodies' pose partials is zero); the other entries of `r` are set to zero.
     fn virtual_work_moment_arms(
         &self,
         m: &CompiledMuscle,
@@ -501,23 +592,31 @@ impl PathModel {
         q: &[f64],
         poses: &[DAffine3],
         partials: &[Vec<AffineDerivative>],
-    ) -> Vec<f64> {
-        let n = self.tree.coordinate_count();
-        let mut r = vec![0.0; n];
-        let dpoint = |p: &CurrentPoint, k: usize| -> DVec3 {
+        r: &mut [f64],
+    ) {
+        r.fill(0.0);
+        let moving = |p: &CurrentPoint| match p.source {
+            PointSource::Defined(i) => match &m.points[i].kind {
+                CompiledKind::Moving(comps) => {
+                    Some(moving_location(m.points[i].location, comps, q).1)
+                }
+                _ => None,
+            },
+            PointSource::WrapTangent { .. } => None,
+        };
+        let dpoint = |p: &CurrentPoint, dloc: &Option<LocationPartials>, k: usize| -> DVec3 {
             let mut d = partials[p.body][k].apply_point(p.local);
-            if let PointSource::Defined(i) = p.source
-                && let CompiledKind::Moving(comps) = &m.points[i].kind
-            {
-                let (_, dloc) = moving_location(m.points[i].location, comps, q);
-                d += poses[p.body].matrix3 * dloc[k];
+            if let Some(dloc) = dloc {
+                d += poses[p.body].matrix3 * dloc.get(k);
             }
             d
         };
-        let moving = |p: &CurrentPoint| matches!(p.source, PointSource::Defined(i) if matches!(m.points[i].kind, CompiledKind::Moving(_)));
+        let mut next = points.first().and_then(moving);
         for pair in points.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
-            if a.body == b.body && !moving(a) && !moving(b) {
+            let db = moving(b);
+            let da = std::mem::replace(&mut next, db);
+            if a.body == b.body && da.is_none() && db.is_none() {
                 continue;
             }
             let seg = b.position - a.position;
@@ -526,11 +625,10 @@ impl PathModel {
                 continue;
             }
             let u = seg / len;
-            for (k, rk) in r.iter_mut().enumerate() {
-                *rk += u.dot(dpoint(a, k)) - u.dot(dpoint(b, k));
+            for &k in &m.coordinates {
+                r[k] += u.dot(dpoint(a, &da, k)) - u.dot(dpoint(b, &db, k));
             }
         }
-        r
     }
 
     /// Geometric moment arm −∂L/∂q_k of muscle `i` by central differences with step `h`
@@ -550,14 +648,45 @@ impl PathModel {
     }
 }
 
-/// Location of a moving point, and its partial derivatives ∂location/∂q_k for every coordinate.
+/// ∂location/∂q_k of a moving point: non-zero for at most three coordinates (one per axis).
+#[derive(Debug, Clone, Copy, Default)]
+struct LocationPartials {
+    entries: [(usize, DVec3); 3],
+    len: usize,
+}
+
+impl LocationPartials {
+    /// ∂location/∂q_k (m per rad or m per m); zero for a coordinate the point does not follow.
+    fn get(&self, k: usize) -> DVec3 {
+        self.entries[..self.len]
+            .iter()
+            .find(|(c, _)| *c == k)
+            .map_or(DVec3::ZERO, |(_, d)| *d)
+    }
+
+    /// Adds `slope` to axis `axis` of coordinate `k`'s column.
+    fn add(&mut self, k: usize, axis: usize, slope: f64) {
+        let i = match self.entries[..self.len].iter().position(|(c, _)| *c == k) {
+            Some(i) => i,
+            None => {
+                self.entries[self.len] = (k, DVec3::ZERO);
+                self.len += 1;
+                self.len - 1
+            }
+        };
+        self.entries[i].1[axis] += slope;
+    }
+}
+
+/// Location of a moving point (m, body frame), and its partial derivatives ∂location/∂q_k
+/// (zero where the coordinate is outside its range: the location is clamped there).
 fn moving_location(
     base: DVec3,
     comps: &[Option<(usize, CoordinateFunction, [f64; 2])>; 3],
     q: &[f64],
-) -> (DVec3, Vec<DVec3>) {
+) -> (DVec3, LocationPartials) {
     let mut loc = base;
-    let mut d = vec![DVec3::ZERO; q.len()];
+    let mut d = LocationPartials::default();
     for (axis, c) in comps.iter().enumerate() {
         if let Some((k, f, range)) = c {
             let v = q[*k];
@@ -565,7 +694,7 @@ fn moving_location(
             let (value, slope) = f.value_and_slope(clamped);
             loc[axis] = value;
             if clamped == v {
-                d[*k][axis] += slope;
+                d.add(*k, axis, slope);
             }
         }
     }

@@ -1,32 +1,95 @@
 //! Times Paleomech's muscle lengths + moment arms of every muscle about every coordinate of an
-//! OpenSim model at the poses of a JSON file (`{"coordinates": [...], "poses": [[q...], ...]}`,
-//! SI units, model coordinate names), and prints the seconds and a checksum as JSON.
-//! Used by `benches/opensim_paths.py`, which times OpenSim on the same poses and prints the ratio.
+//! OpenSim model, and prints the seconds and a checksum as JSON.
+//! Used by `benches/opensim_paths.py` (poses from a JSON file, timed against OpenSim) and by
+//! `benches/mujoco_paths.py` (random poses, timed against MuJoCo).
 //!
-//! `cargo run --release -p paleomech-osim --example paths_at_poses -- MODEL.osim POSES.json`
+//! ```text
+//! cargo run --release -p paleomech-osim --example paths_at_poses -- MODEL.osim POSES.json
+//! cargo run --release -p paleomech-osim --example paths_at_poses -- MODEL.osim --poses N
+//!     [--seed S] [--repeat R] [--api full|values|batch] [--threads T] [--digest]
+//! ```
+//!
+//! - `POSES.json`: `{"coordinates": [...], "poses": [[q...], ...]}`, SI units, model coordinate
+//!   names; or `--poses N`: N poses uniform in the coordinate ranges (locked coordinates at their
+//!   default, coupled ones following their coupler), drawn from `sweep::random` with seed `S`
+//!   (default 20160035), so every run and every program gets the same poses.
+//! - `--api full` (default): one `PathModel::evaluate` per pose (points, arcs, lengths, moment
+//!   arms). `values`: `PathEvaluator::evaluate` per pose (lengths and moment arms only, no
+//!   allocation). `batch`: `PathModel::evaluate_many` over all poses on `T` rayon threads
+//!   (default 1).
+//! - `--repeat R`: times the whole set R times and reports every repetition's seconds and the
+//!   minimum (the checksum is of the last repetition).
+//! - `--digest`: also prints an FNV-1a hash of the bits of every length and moment arm in pose
+//!   and muscle order (the equality tests pin it).
+//!
+//! Output (one JSON line): poses, muscles, coordinates, api, threads, seconds (minimum over the
+//! repetitions), all repetitions' seconds, checksum (Σ lengths + moment arms, m) and the digest.
 
 use std::time::Instant;
 
+use paleomech_engine::model::Model;
 use paleomech_engine::paths::path::{PathModel, WrapHistory};
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let [_, model_path, poses_path] = args.as_slice() else {
-        return Err("usage: paths_at_poses MODEL.osim POSES.json".into());
+/// Command-line options.
+struct Options {
+    model: String,
+    poses_file: Option<String>,
+    poses: usize,
+    seed: u64,
+    repeat: usize,
+    api: String,
+    threads: usize,
+    digest: bool,
+}
+
+fn parse() -> Result<Options, String> {
+    let usage = "usage: paths_at_poses MODEL.osim (POSES.json | --poses N) [--seed S] \
+                 [--repeat R] [--api full|values|batch] [--threads T] [--digest]";
+    let mut args = std::env::args().skip(1);
+    let mut o = Options {
+        model: args.next().ok_or(usage)?,
+        poses_file: None,
+        poses: 0,
+        seed: 20160035,
+        repeat: 1,
+        api: "full".into(),
+        threads: 1,
+        digest: false,
     };
-    let model = paleomech_osim::import_osim(model_path.as_ref())?.model;
-    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(poses_path)?)?;
+    while let Some(a) = args.next() {
+        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value; {usage}"));
+        let number = |s: String| s.parse::<u64>().map_err(|e| format!("{s}: {e}"));
+        match a.as_str() {
+            "--poses" => o.poses = number(value("--poses")?)? as usize,
+            "--seed" => o.seed = number(value("--seed")?)?,
+            "--repeat" => o.repeat = (number(value("--repeat")?)? as usize).max(1),
+            "--threads" => o.threads = (number(value("--threads")?)? as usize).max(1),
+            "--api" => o.api = value("--api")?,
+            "--digest" => o.digest = true,
+            s if !s.starts_with("--") && o.poses_file.is_none() => o.poses_file = Some(s.into()),
+            s => return Err(format!("unknown argument '{s}'; {usage}")),
+        }
+    }
+    if o.poses_file.is_none() && o.poses == 0 {
+        return Err(usage.into());
+    }
+    Ok(o)
+}
+
+/// Poses of a JSON file, as full coordinate vectors (unnamed coordinates at their default).
+fn poses_from_file(model: &Model, path: &str) -> Result<Vec<Vec<f64>>, Box<dyn std::error::Error>> {
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path)?)?;
     let names: Vec<String> = serde_json::from_value(doc["coordinates"].clone())?;
     let index: Vec<usize> = names
         .iter()
         .map(|n| {
             model
                 .coordinate_index(n)
-                .ok_or_else(|| format!("{poses_path}: unknown coordinate '{n}'"))
+                .ok_or_else(|| format!("{path}: unknown coordinate '{n}'"))
         })
         .collect::<Result<_, _>>()?;
     let poses: Vec<Vec<f64>> = serde_json::from_value(doc["poses"].clone())?;
-    let qs: Vec<Vec<f64>> = poses
+    Ok(poses
         .iter()
         .map(|p| {
             let mut q = model.default_coordinates();
@@ -35,22 +98,102 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             q
         })
-        .collect();
-    let pm = PathModel::new(&model)?;
-    let mut history = WrapHistory::new(&pm);
-    let start = Instant::now();
-    let mut checksum = 0.0;
-    for q in &qs {
-        for r in pm.evaluate(q, &mut history) {
-            checksum += r.length + r.moment_arms.iter().sum::<f64>();
+        .collect())
+}
+
+/// `n` poses uniform in the coordinate ranges (rad or m), locked coordinates at their default;
+/// draw (pose i, coordinate k) is `sweep::random::uniform(seed, k, i)`.
+fn random_poses(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    use paleomech_engine::sweep::random::uniform;
+    (0..n)
+        .map(|i| {
+            model
+                .coordinates
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    if c.locked {
+                        c.default
+                    } else {
+                        let u = uniform(seed, k as u64, i as u64);
+                        c.range[0] + u * (c.range[1] - c.range[0])
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// FNV-1a over the bits of a sequence of numbers.
+#[derive(Clone, Copy)]
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Fnv {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn add(&mut self, v: f64) {
+        for b in v.to_bits().to_le_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
         }
     }
-    let seconds = start.elapsed().as_secs_f64();
+}
+
+/// One pass over every pose with the chosen API; returns (checksum, digest).
+fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), String> {
+    let mut checksum = 0.0;
+    let mut digest = Fnv::new();
+    let mut add = |length: f64, arms: &[f64]| {
+        checksum += length + arms.iter().sum::<f64>();
+        digest.add(length);
+        for a in arms {
+            digest.add(*a);
+        }
+    };
+    match o.api.as_str() {
+        "full" => {
+            let mut history = WrapHistory::new(pm);
+            for q in qs {
+                for r in pm.evaluate(q, &mut history) {
+                    add(r.length, &r.moment_arms);
+                }
+            }
+        }
+        other => return Err(format!("unknown --api '{other}' (full, values, batch)")),
+    }
+    Ok((checksum, digest.0))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let o = parse()?;
+    let model = paleomech_osim::import_osim(o.model.as_ref())?.model;
+    let qs = match &o.poses_file {
+        Some(f) => poses_from_file(&model, f)?,
+        None => random_poses(&model, o.poses, o.seed),
+    };
+    let pm = PathModel::new(&model)?;
+    let mut all = Vec::with_capacity(o.repeat);
+    let mut result = (0.0, 0);
+    for _ in 0..o.repeat {
+        let start = Instant::now();
+        result = run(&pm, &qs, &o)?;
+        all.push(start.elapsed().as_secs_f64());
+    }
+    let seconds = all.iter().copied().fold(f64::INFINITY, f64::min);
+    let digest = if o.digest {
+        format!(", \"digest\": \"{:016x}\"", result.1)
+    } else {
+        String::new()
+    };
     println!(
-        "{{\"poses\": {}, \"muscles\": {}, \"coordinates\": {}, \"seconds\": {seconds}, \"checksum\": {checksum}}}",
+        "{{\"poses\": {}, \"muscles\": {}, \"coordinates\": {}, \"api\": \"{}\", \"threads\": {}, \
+         \"seconds\": {seconds}, \"repetitions\": {all:?}, \"checksum\": {}{digest}}}",
         qs.len(),
         model.muscles.len(),
-        model.coordinates.len()
+        model.coordinates.len(),
+        o.api,
+        o.threads,
+        result.0
     );
     Ok(())
 }
