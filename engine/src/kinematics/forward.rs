@@ -209,11 +209,18 @@ impl KinematicTree {
     /// coordinate count; dependent coordinates must already be resolved, see
     /// [`KinematicTree::apply_couplers`]).
     pub fn poses(&self, q: &[f64]) -> Vec<DAffine3> {
-        let mut poses = vec![DAffine3::IDENTITY; self.body_count];
+        let mut poses = Vec::new();
+        self.poses_into(q, &mut poses);
+        poses
+    }
+
+    /// [`KinematicTree::poses`] into `poses`, reusing its storage (resized to the body count).
+    pub fn poses_into(&self, q: &[f64], poses: &mut Vec<DAffine3>) {
+        poses.clear();
+        poses.resize(self.body_count, DAffine3::IDENTITY);
         for (j, joint) in self.joints.iter().enumerate() {
             poses[joint.child] = poses[joint.parent] * self.joint_local(j, q);
         }
-        poses
     }
 
     /// d(X_G,body)/dq_k for every body and coordinate: `result[body][k]`. With couplers, the

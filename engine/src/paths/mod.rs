@@ -3,6 +3,7 @@
 
 pub mod continuity;
 pub mod ellipsoid_closest_point;
+pub mod evaluator;
 pub mod excursion;
 pub mod moment_arm_table;
 pub mod path;

@@ -84,6 +84,9 @@ pub(crate) struct MuscleWork {
     pub(crate) status: Vec<WrapStatus>,
     pub(crate) wrap_lengths: Vec<f64>,
     order: Vec<usize>,
+    /// Wraps already computed in this assembly: (path wrap, bits of p1 and p2 in its frame,
+    /// result). The multi-wrap passes wrap many segments again with the same end points.
+    memo: Vec<(usize, [u64; 6], WrapResult)>,
 }
 
 /// Where a current path point comes from.
@@ -130,6 +133,11 @@ pub struct WrapHistory {
 }
 
 impl WrapHistory {
+    /// Forgets every previous wrap (keeps the storage).
+    pub fn clear(&mut self) {
+        self.previous.iter_mut().flatten().for_each(|p| *p = None);
+    }
+
     /// An empty history for every muscle and wrap of `pm`.
     pub fn new(pm: &PathModel) -> WrapHistory {
         WrapHistory {
@@ -419,8 +427,10 @@ impl PathModel {
             status,
             wrap_lengths,
             order,
+            memo,
         } = work;
         points.clear();
+        memo.clear();
         arcs.iter_mut().for_each(Vec::clear);
         arcs.resize(nw, Vec::new());
         status.clear();
@@ -493,7 +503,21 @@ impl PathModel {
                     }
                     let p1 = x_wg.transform_point3(a.position);
                     let p2 = x_wg.transform_point3(b.position);
-                    let result = self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), nw > 1);
+                    // A surface that does not read the previous wrap gives the same result for
+                    // the same end points: reuse it across the passes (same bits).
+                    let result = if nw > 1 && !wrap.shape.reads_previous(self.mode) {
+                        let key = segment_key(p1, p2);
+                        match memo.iter().find(|(mw, k, _)| *mw == w && *k == key) {
+                            Some((_, _, r)) => r.clone(),
+                            None => {
+                                let r = self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), true);
+                                memo.push((w, key, r.clone()));
+                                r
+                            }
+                        }
+                    } else {
+                        self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), nw > 1)
+                    };
                     match result.status {
                         WrapStatus::MandatoryWrap => {
                             let delta = result.path_length(p1, p2) - (p2 - p1).length();
@@ -699,6 +723,11 @@ fn moving_location(
         }
     }
     (loc, d)
+}
+
+/// The bits of a segment's end points (exact identity, signed zeros and NaNs included).
+fn segment_key(p1: DVec3, p2: DVec3) -> [u64; 6] {
+    [p1.x, p1.y, p1.z, p2.x, p2.y, p2.z].map(f64::to_bits)
 }
 
 /// Σ straight distances, except each wrap's r1→r2 contributes its surface length.

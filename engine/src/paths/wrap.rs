@@ -96,6 +96,13 @@ pub trait WrapSurface {
     /// The exact shortest path (geodesic) over this shape under the side constraint `side`.
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult;
 
+    /// Whether the wrap of `mode` reads [`WrapContext::previous`] (otherwise the result is a pure
+    /// function of the end points, the side, the method and `multi`, and may be reused).
+    fn reads_previous(&self, mode: WrapMode) -> bool {
+        let _ = mode;
+        false
+    }
+
     /// The wrap of `mode`: [`WrapSurface::wrap_opensim`] or [`WrapSurface::wrap_geodesic`].
     fn wrap(&self, mode: WrapMode, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {
         match mode {
@@ -118,6 +125,10 @@ fn surface(shape: &WrapShape) -> &dyn WrapSurface {
 impl WrapSurface for WrapShape {
     fn check(&self) -> Result<(), WrapShapeError> {
         surface(self).check()
+    }
+
+    fn reads_previous(&self, mode: WrapMode) -> bool {
+        surface(self).reads_previous(mode)
     }
 
     fn wrap_opensim(&self, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {

@@ -127,13 +127,19 @@ impl Spiral {
 /// axis-parallel line through r, and return true. When those lines are parallel OpenSim's
 /// `IntersectLines` leaves its output unset; r is then not moved, but the call still counts as
 /// an adjustment (OpenSim sets its flag regardless).
+///
+/// The angles are only computed when the cosines are close: |acos a − acos b| ≥ |a − b| (the
+/// slope of acos is at least 1 in magnitude), so cosines further apart than the threshold plus
+/// a margin far above acos's rounding (1e-9 rad) always mean an adjustment, as the angles would
+/// say.
 fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
     let dn = DVec3::Z;
     let pr = (*r - pt).normalize_or_zero();
     let rw = (w - *r).normalize_or_zero();
-    let alpha = pr.dot(dn).clamp(-1.0, 1.0).acos();
-    let omega = rw.dot(dn).clamp(-1.0, 1.0).acos();
-    if (alpha - omega).abs() <= TANGENCY_THRESHOLD {
+    let (a, b) = (pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0));
+    if !((a - b).abs() > TANGENCY_THRESHOLD + 1e-9)
+        && (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD
+    {
         return false;
     }
     let p_a = DVec3::new(r.x, r.y, pt.z);
@@ -164,8 +170,9 @@ fn refine_tangent_heights(
 ) -> (DVec3, DVec3) {
     for _ in 0..MAX_TANGENCY_ITERATIONS {
         let sp = Spiral::new(r1, r2, radius, long_wrap);
-        let n = (sp.length() / 0.002) as usize;
-        if n < 2 || !sp.length().is_finite() {
+        let length = sp.length();
+        let n = (length / 0.002) as usize;
+        if n < 2 || !length.is_finite() {
             break;
         }
         let t = 1.0 / n as f64;

@@ -7,7 +7,7 @@
 use glam::{DQuat, DVec2, DVec3};
 
 use super::wrap::{
-    WrapContext, WrapResult, WrapShapeError, WrapSide, WrapSphere, WrapStatus, WrapSurface,
+    WrapContext, WrapMode, WrapResult, WrapShapeError, WrapSide, WrapSphere, WrapStatus, WrapSurface,
     all_finite, check_positive, display_point_count, dsign, opensim_axis_sign, side_direction,
 };
 use super::wrap_circle::{CircleWrapOutcome, wrap_circle_2d};
@@ -292,6 +292,11 @@ pub fn wrap_sphere_opensim(
 impl WrapSurface for WrapSphere {
     fn check(&self) -> Result<(), WrapShapeError> {
         check_sphere(self)
+    }
+
+    /// OpenSim's sphere reuses the previous tangent points for a degenerate segment.
+    fn reads_previous(&self, mode: WrapMode) -> bool {
+        mode == WrapMode::OpenSim
     }
 
     fn wrap_opensim(&self, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {

@@ -28,6 +28,7 @@
 use std::time::Instant;
 
 use paleomech_engine::model::Model;
+use paleomech_engine::paths::evaluator::{PathScratch, PathValues};
 use paleomech_engine::paths::path::{PathModel, WrapHistory};
 
 /// Command-line options.
@@ -145,9 +146,11 @@ fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), Strin
     let mut digest = Fnv::new();
     let mut add = |length: f64, arms: &[f64]| {
         checksum += length + arms.iter().sum::<f64>();
-        digest.add(length);
-        for a in arms {
-            digest.add(*a);
+        if o.digest {
+            digest.add(length);
+            for a in arms {
+                digest.add(*a);
+            }
         }
     };
     match o.api.as_str() {
@@ -156,6 +159,28 @@ fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), Strin
             for q in qs {
                 for r in pm.evaluate(q, &mut history) {
                     add(r.length, &r.moment_arms);
+                }
+            }
+        }
+        "values" => {
+            let mut history = WrapHistory::new(pm);
+            let mut scratch = PathScratch::new();
+            let mut out = PathValues::new(pm);
+            for q in qs {
+                pm.evaluate_values(q, &mut history, &mut scratch, &mut out);
+                for (i, length) in out.lengths.iter().enumerate() {
+                    add(*length, out.moment_arms_of(i));
+                }
+            }
+        }
+        "batch" => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(o.threads)
+                .build()
+                .map_err(|e| e.to_string())?;
+            for out in pool.install(|| pm.evaluate_many(qs)) {
+                for (i, length) in out.lengths.iter().enumerate() {
+                    add(*length, out.moment_arms_of(i));
                 }
             }
         }

@@ -1,0 +1,117 @@
+//! Lengths and moment arms of every muscle, the numbers an analysis needs, without the display
+//! data of [`PathModel::evaluate`] (current points, wrap arcs) and without allocating once the
+//! buffers have grown: one pose at a time ([`PathModel::evaluate_values`]) or many poses across
+//! rayon's threads ([`PathModel::evaluate_many`]).
+//!
+//! The numbers are those of [`PathModel::evaluate`], bit for bit: the same assembly and the same
+//! virtual-work sums, computed once per pose for the body poses and pose partials that every
+//! muscle shares, and for each muscle only over the coordinates its path spans
+//! ([`PathModel::muscle_coordinates`]; its other moment arms are exactly zero).
+
+use glam::DAffine3;
+use rayon::prelude::*;
+
+use crate::kinematics::spatial_transform::AffineDerivative;
+
+use super::path::{MuscleWork, PathModel, WrapHistory};
+
+/// Lengths (m) and moment arms (m, or dimensionless for translational coordinates) of every
+/// muscle at one pose.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PathValues {
+    /// MTU length of each muscle, model order, m.
+    pub lengths: Vec<f64>,
+    /// Moment arms r = −∂L/∂q, muscle-major: `moment_arms[i * coordinates + k]` is muscle i's
+    /// about coordinate k.
+    pub moment_arms: Vec<f64>,
+    /// Number of model coordinates (the row length of `moment_arms`).
+    pub coordinates: usize,
+}
+
+impl PathValues {
+    /// Zeroed values shaped for `pm`.
+    pub fn new(pm: &PathModel) -> PathValues {
+        let (m, n) = (pm.muscle_count(), pm.tree().coordinate_count());
+        PathValues {
+            lengths: vec![0.0; m],
+            moment_arms: vec![0.0; m * n],
+            coordinates: n,
+        }
+    }
+
+    /// Moment arms of muscle `i` about every coordinate.
+    pub fn moment_arms_of(&self, i: usize) -> &[f64] {
+        &self.moment_arms[i * self.coordinates..(i + 1) * self.coordinates]
+    }
+}
+
+/// Buffers of one evaluation: resolved coordinates, body poses, pose partials and one muscle's
+/// assembly. Make one per thread and reuse it.
+#[derive(Debug, Clone, Default)]
+pub struct PathScratch {
+    q: Vec<f64>,
+    poses: Vec<DAffine3>,
+    partials: Vec<Vec<AffineDerivative>>,
+    work: MuscleWork,
+}
+
+impl PathScratch {
+    /// Empty buffers (they grow on first use).
+    pub fn new() -> PathScratch {
+        PathScratch::default()
+    }
+}
+
+impl PathModel {
+    /// Lengths and moment arms of every muscle at coordinates `q` (rad or m, model order;
+    /// dependent coordinates are resolved here) into `out` (reshaped when it does not fit this
+    /// model). `history` is read and updated as by [`PathModel::evaluate`] (evaluate poses in
+    /// order with one history); `scratch` only holds buffers.
+    pub fn evaluate_values(
+        &self,
+        q: &[f64],
+        history: &mut WrapHistory,
+        scratch: &mut PathScratch,
+        out: &mut PathValues,
+    ) {
+        let tree = self.tree();
+        let (m, n) = (self.muscle_count(), tree.coordinate_count());
+        if out.lengths.len() != m || out.moment_arms.len() != m * n || out.coordinates != n {
+            *out = PathValues::new(self);
+        }
+        let PathScratch {
+            q: qs,
+            poses,
+            partials,
+            work,
+        } = scratch;
+        qs.clear();
+        qs.extend_from_slice(q);
+        tree.apply_couplers(qs);
+        tree.poses_into(qs, poses);
+        tree.pose_partials_into(qs, poses, partials);
+        for (i, length) in out.lengths.iter_mut().enumerate() {
+            let arms = &mut out.moment_arms[i * n..(i + 1) * n];
+            *length = self.muscle_values(i, qs, poses, partials, history, work, false, arms);
+        }
+    }
+
+    /// Lengths and moment arms of every muscle at every pose of `qs`, spread over the threads of
+    /// the current rayon pool (run it inside `ThreadPool::install` to choose their number).
+    /// Each pose is evaluated on its own, from an empty [`WrapHistory`], so the result does not
+    /// depend on the order or the number of threads: `result[p]` equals
+    /// [`PathModel::evaluate_values`] at `qs[p]` with `WrapHistory::new`.
+    pub fn evaluate_many(&self, qs: &[Vec<f64>]) -> Vec<PathValues> {
+        qs.par_iter()
+            .map_init(
+                || (WrapHistory::new(self), PathScratch::new()),
+                |(history, scratch), q| {
+                    history.clear();
+                    let mut out = PathValues::new(self);
+                    self.evaluate_values(q, history, scratch, &mut out);
+                    out
+                },
+            )
+            .collect()
+    }
+}
