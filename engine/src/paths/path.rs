@@ -87,6 +87,8 @@ pub(crate) struct MuscleWork {
     /// Wraps already computed in this assembly: (path wrap, bits of p1 and p2 in its frame,
     /// result). The multi-wrap passes wrap many segments again with the same end points.
     memo: Vec<(usize, [u64; 6], WrapResult)>,
+    /// ∂(current point)/∂q_k, point-major over the muscle's coordinates (ground frame, m).
+    dpoints: Vec<DVec3>,
 }
 
 /// Where a current path point comes from.
@@ -388,7 +390,15 @@ impl PathModel {
             None => self.assemble(m, q, poses, &mut vec![None; m.wraps.len()], work, arcs),
         }
         let length = path_length(&work.points, &work.wrap_lengths);
-        self.virtual_work_moment_arms(m, &work.points, q, poses, partials, moment_arms);
+        self.virtual_work_moment_arms(
+            m,
+            &work.points,
+            q,
+            poses,
+            partials,
+            &mut work.dpoints,
+            moment_arms,
+        );
         length
     }
 
@@ -428,6 +438,7 @@ impl PathModel {
             wrap_lengths,
             order,
             memo,
+            ..
         } = work;
         points.clear();
         memo.clear();
@@ -510,13 +521,20 @@ impl PathModel {
                         match memo.iter().find(|(mw, k, _)| *mw == w && *k == key) {
                             Some((_, _, r)) => r.clone(),
                             None => {
-                                let r = self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), true);
+                                let r = self.wrap_segment(
+                                    wrap,
+                                    p1,
+                                    p2,
+                                    previous[w].as_ref(),
+                                    true,
+                                    want_arcs,
+                                );
                                 memo.push((w, key, r.clone()));
                                 r
                             }
                         }
                     } else {
-                        self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), nw > 1)
+                        self.wrap_segment(wrap, p1, p2, previous[w].as_ref(), nw > 1, want_arcs)
                     };
                     match result.status {
                         WrapStatus::MandatoryWrap => {
@@ -594,12 +612,14 @@ impl PathModel {
         p2: DVec3,
         previous: Option<&WrapResult>,
         multi: bool,
+        display_points: bool,
     ) -> WrapResult {
         let context = WrapContext {
             side: w.side,
             method: w.method,
             previous,
             multi,
+            display_points,
         };
         w.shape.wrap(self.mode, p1, p2, &context)
     }
@@ -609,6 +629,9 @@ impl PathModel {
     /// towards b and b towards a; tangent points are fixed on the wrap body, moving points add
     /// their own ∂location/∂q. Only the muscle's own coordinates are summed (every other column
     /// of its bodies' pose partials is zero); the other entries of `r` are set to zero.
+    /// ∂p/∂q_k of every current point is computed once into `dpoints`, and only where the
+    /// point's body depends on q_k (elsewhere it is exactly zero, which adds nothing to r).
+    #[allow(clippy::too_many_arguments)]
     fn virtual_work_moment_arms(
         &self,
         m: &CompiledMuscle,
@@ -616,31 +639,38 @@ impl PathModel {
         q: &[f64],
         poses: &[DAffine3],
         partials: &[Vec<AffineDerivative>],
+        dpoints: &mut Vec<DVec3>,
         r: &mut [f64],
     ) {
         r.fill(0.0);
-        let moving = |p: &CurrentPoint| match p.source {
+        let moving_kind = |p: &CurrentPoint| match p.source {
             PointSource::Defined(i) => match &m.points[i].kind {
-                CompiledKind::Moving(comps) => {
-                    Some(moving_location(m.points[i].location, comps, q).1)
-                }
+                CompiledKind::Moving(comps) => Some((m.points[i].location, comps)),
                 _ => None,
             },
             PointSource::WrapTangent { .. } => None,
         };
-        let dpoint = |p: &CurrentPoint, dloc: &Option<LocationPartials>, k: usize| -> DVec3 {
-            let mut d = partials[p.body][k].apply_point(p.local);
-            if let Some(dloc) = dloc {
-                d += poses[p.body].matrix3 * dloc.get(k);
+        let coordinates = &m.coordinates;
+        let nc = coordinates.len();
+        dpoints.clear();
+        for p in points {
+            let dloc = moving_kind(p).map(|(base, comps)| moving_location(base, comps, q).1);
+            let dependence = self.tree.body_dependence(p.body);
+            for &k in coordinates {
+                let mut d = if dependence.binary_search(&k).is_ok() {
+                    partials[p.body][k].apply_point(p.local)
+                } else {
+                    DVec3::ZERO
+                };
+                if let Some(dloc) = &dloc {
+                    d += poses[p.body].matrix3 * dloc.get(k);
+                }
+                dpoints.push(d);
             }
-            d
-        };
-        let mut next = points.first().and_then(moving);
-        for pair in points.windows(2) {
+        }
+        for (s, pair) in points.windows(2).enumerate() {
             let (a, b) = (&pair[0], &pair[1]);
-            let db = moving(b);
-            let da = std::mem::replace(&mut next, db);
-            if a.body == b.body && da.is_none() && db.is_none() {
+            if a.body == b.body && moving_kind(a).is_none() && moving_kind(b).is_none() {
                 continue;
             }
             let seg = b.position - a.position;
@@ -649,8 +679,10 @@ impl PathModel {
                 continue;
             }
             let u = seg / len;
-            for &k in &m.coordinates {
-                r[k] += u.dot(dpoint(a, &da, k)) - u.dot(dpoint(b, &db, k));
+            let da = &dpoints[s * nc..(s + 1) * nc];
+            let db = &dpoints[(s + 1) * nc..(s + 2) * nc];
+            for ((&k, da), db) in coordinates.iter().zip(da).zip(db) {
+                r[k] += u.dot(*da) - u.dot(*db);
             }
         }
     }

@@ -79,6 +79,9 @@ pub struct WrapContext<'a> {
     /// Whether the path has more than one wrap (OpenSim refines cylinder and torus tangency
     /// only then).
     pub multi: bool,
+    /// Whether [`WrapResult::surface_points`] are wanted (display only: a shape whose length
+    /// does not come from them may leave them empty when false; the OpenSim cylinder does).
+    pub display_points: bool,
 }
 
 /// A surface a straight path segment p1→p2 can wrap over, in the surface's own frame (m).

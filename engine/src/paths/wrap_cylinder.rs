@@ -233,6 +233,19 @@ pub fn wrap_cylinder_opensim(
     refine_tangency: bool,
 ) -> WrapResult {
     let _ = previous;
+    cylinder_opensim(p1, p2, cyl, side, refine_tangency, true)
+}
+
+/// [`wrap_cylinder_opensim`], with the helix display points only when `display_points` (else
+/// `surface_points` is empty; every other field is the same).
+fn cylinder_opensim(
+    p1: DVec3,
+    p2: DVec3,
+    cyl: &WrapCylinder,
+    side: WrapSide,
+    refine_tangency: bool,
+    display_points: bool,
+) -> WrapResult {
     if !all_finite(&[p1, p2]) || check_cylinder(cyl).is_err() {
         return WrapResult::straight(WrapStatus::NoWrap);
     }
@@ -411,7 +424,11 @@ pub fn wrap_cylinder_opensim(
         r1,
         r2,
         wrap_length,
-        surface_points: spiral_points(&spiral, wrap_length),
+        surface_points: if display_points {
+            spiral_points(&spiral, wrap_length)
+        } else {
+            Vec::new()
+        },
     }
 }
 
@@ -495,7 +512,14 @@ impl WrapSurface for WrapCylinder {
 
     /// OpenSim refines the tangency only for paths with more than one wrap.
     fn wrap_opensim(&self, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {
-        wrap_cylinder_opensim(p1, p2, self, context.side, context.previous, context.multi)
+        cylinder_opensim(
+            p1,
+            p2,
+            self,
+            context.side,
+            context.multi,
+            context.display_points,
+        )
     }
 
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
