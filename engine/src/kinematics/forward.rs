@@ -66,14 +66,26 @@ pub struct KinematicTree {
     /// Original index (as given to [`KinematicTree::new`]) of each joint in `joints`.
     order: Vec<usize>,
     couplers: Vec<CoordinateCoupler>,
-    /// Per joint (topological order): X_child,M⁻¹, and the coordinates its transform reads.
+    /// Per joint (topological order): X_child,M⁻¹.
     child_offset_inverse: Vec<DAffine3>,
-    own: Vec<Vec<usize>>,
-    /// Per body: the coordinates on its chain from ground (sorted), before couplers.
-    chain: Vec<Vec<usize>>,
     /// Per body: the coordinates whose pose-partial column can be non-zero (sorted): the chain
     /// plus, for every coupler whose dependent is in it, the independent.
     dependence: Vec<Vec<usize>>,
+    /// `depends[body * coordinate_count + k]`: k is in `dependence[body]`.
+    depends: Vec<bool>,
+    /// Per joint (topological order): the child's dependence columns and how each is formed.
+    columns: Vec<Vec<(usize, Column)>>,
+}
+
+/// How one pose-partial column of a joint's child is formed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Column {
+    /// The joint's own transform reads the coordinate (product rule with its own partial).
+    Own,
+    /// Only the parent's pose depends on it (product rule, zero local partial).
+    Inherited,
+    /// Zero until a coupler's chain rule adds to it.
+    Coupled,
 }
 
 impl KinematicTree {
@@ -141,7 +153,8 @@ impl KinematicTree {
         }
         let sorted: Vec<TreeJoint> = order.iter().map(|&j| joints[j].clone()).collect();
         let own: Vec<Vec<usize>> = sorted.iter().map(|j| j.transform.coordinates()).collect();
-        let mut chain = vec![Vec::new(); body_count];
+        // Coordinates on each body's chain from ground (sorted), before couplers.
+        let mut chain: Vec<Vec<usize>> = vec![Vec::new(); body_count];
         for (joint, own) in sorted.iter().zip(&own) {
             let mut c = chain[joint.parent].clone();
             c.extend_from_slice(own);
@@ -158,17 +171,48 @@ impl KinematicTree {
             }
             d.sort_unstable();
         }
+        let mut depends = vec![false; body_count * coordinate_count];
+        for (b, d) in dependence.iter().enumerate() {
+            for &k in d {
+                depends[b * coordinate_count + k] = true;
+            }
+        }
+        let columns = sorted
+            .iter()
+            .zip(&own)
+            .map(|(joint, own)| {
+                dependence[joint.child]
+                    .iter()
+                    .map(|&k| {
+                        let kind = if own.contains(&k) {
+                            Column::Own
+                        } else if chain[joint.child].contains(&k) {
+                            Column::Inherited
+                        } else {
+                            Column::Coupled
+                        };
+                        (k, kind)
+                    })
+                    .collect()
+            })
+            .collect();
         Ok(KinematicTree {
+            columns,
             body_count,
             coordinate_count,
             child_offset_inverse: sorted.iter().map(|j| j.child_offset.inverse()).collect(),
             joints: sorted,
             order,
             couplers,
-            own,
-            chain,
             dependence,
+            depends,
         })
+    }
+
+    /// Whether coordinate `k` is in [`KinematicTree::body_dependence`] of `body` (constant
+    /// time).
+    pub fn depends_on(&self, body: usize, k: usize) -> bool {
+        self.depends[body * self.coordinate_count + k]
     }
 
     /// The coordinates (sorted indices) whose column of [`KinematicTree::pose_partials`] can be
@@ -248,7 +292,6 @@ impl KinematicTree {
         }
         for (j, joint) in self.joints.iter().enumerate() {
             let local = self.joint_local(j, q);
-            let own = &self.own[j];
             let rotations = joint.transform.rotations(q);
             let right = self.child_offset_inverse[j];
             let left = joint.parent_offset;
@@ -259,14 +302,13 @@ impl KinematicTree {
                 let (a, b) = d.split_at_mut(joint.parent);
                 (&b[0], &mut a[joint.child])
             };
-            let chain = &self.chain[joint.child];
-            for &k in &self.dependence[joint.child] {
-                if chain.binary_search(&k).is_err() {
+            for &(k, column) in &self.columns[j] {
+                if column == Column::Coupled {
                     // Only a coupler's chain rule below writes this column.
                     child[k] = AffineDerivative::ZERO;
                     continue;
                 }
-                let dlocal = if own.contains(&k) {
+                let dlocal = if column == Column::Own {
                     let dfm = joint.transform.partial_with(&rotations, q, k);
                     AffineDerivative {
                         matrix: left.matrix3 * dfm.matrix * right.matrix3,
@@ -283,8 +325,8 @@ impl KinematicTree {
         // Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep.
         for c in &self.couplers {
             let slope = c.function.value_and_slope(q[c.independent]).1;
-            for (body, dependence) in d.iter_mut().zip(&self.dependence) {
-                if dependence.binary_search(&c.dependent).is_err() {
+            for (b, body) in d.iter_mut().enumerate() {
+                if !self.depends[b * n + c.dependent] {
                     continue;
                 }
                 let dep = body[c.dependent];

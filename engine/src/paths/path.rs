@@ -655,9 +655,8 @@ impl PathModel {
         dpoints.clear();
         for p in points {
             let dloc = moving_kind(p).map(|(base, comps)| moving_location(base, comps, q).1);
-            let dependence = self.tree.body_dependence(p.body);
             for &k in coordinates {
-                let mut d = if dependence.binary_search(&k).is_ok() {
+                let mut d = if self.tree.depends_on(p.body, k) {
                     partials[p.body][k].apply_point(p.local)
                 } else {
                     DVec3::ZERO
