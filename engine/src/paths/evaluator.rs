@@ -12,6 +12,8 @@ use glam::DAffine3;
 use rayon::prelude::*;
 
 use crate::kinematics::spatial_transform::AffineDerivative;
+use crate::model::Model;
+use crate::sweep::random::uniform;
 
 use super::path::{MuscleWork, PathModel, WrapHistory};
 
@@ -113,5 +115,57 @@ impl PathModel {
                 },
             )
             .collect()
+    }
+}
+
+/// `n` poses of `model` uniform in the coordinate ranges (rad or m, model order), locked
+/// coordinates at their default (dependent coordinates are resolved by the evaluation). Draw
+/// (pose i, coordinate k) is [`uniform`]`(seed, k, i)`: the same poses on every machine, for
+/// benchmarks and equality tests.
+pub fn uniform_poses(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|i| {
+            model
+                .coordinates
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    if c.locked {
+                        c.default
+                    } else {
+                        let u = uniform(seed, k as u64, i as u64);
+                        c.range[0] + u * (c.range[1] - c.range[0])
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// FNV-1a (64-bit) over the bits of numbers: two evaluations are identical to the last bit
+/// exactly when their digests of the same sequence agree (up to a 2⁻⁶⁴ chance).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BitsDigest(pub u64);
+
+impl Default for BitsDigest {
+    fn default() -> BitsDigest {
+        BitsDigest(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl BitsDigest {
+    /// Adds the eight bytes of `v`'s bits (little-endian).
+    pub fn add(&mut self, v: f64) {
+        for b in v.to_bits().to_le_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    /// Adds muscle by muscle its length, then its moment arms in coordinate order.
+    pub fn add_values(&mut self, values: &PathValues) {
+        for (i, length) in values.lengths.iter().enumerate() {
+            self.add(*length);
+            values.moment_arms_of(i).iter().for_each(|a| self.add(*a));
+        }
     }
 }

@@ -11,7 +11,7 @@
 //!
 //! - `POSES.json`: `{"coordinates": [...], "poses": [[q...], ...]}`, SI units, model coordinate
 //!   names; or `--poses N`: N poses uniform in the coordinate ranges (locked coordinates at their
-//!   default, coupled ones following their coupler), drawn from `sweep::random` with seed `S`
+//!   default, coupled ones following their coupler), `evaluator::uniform_poses` with seed `S`
 //!   (default 20160035), so every run and every program gets the same poses.
 //! - `--api full` (default): one `PathModel::evaluate` per pose (points, arcs, lengths, moment
 //!   arms). `values`: `PathEvaluator::evaluate` per pose (lengths and moment arms only, no
@@ -19,8 +19,8 @@
 //!   (default 1).
 //! - `--repeat R`: times the whole set R times and reports every repetition's seconds and the
 //!   minimum (the checksum is of the last repetition).
-//! - `--digest`: also prints an FNV-1a hash of the bits of every length and moment arm in pose
-//!   and muscle order (the equality tests pin it).
+//! - `--digest`: also prints the `evaluator::BitsDigest` of every length and moment arm in pose
+//!   and muscle order (`plugins/osim/tests/fast_paths.rs` pins it).
 //!
 //! Output (one JSON line): poses, muscles, coordinates, api, threads, seconds (minimum over the
 //! repetitions), all repetitions' seconds, checksum (Σ lengths + moment arms, m) and the digest.
@@ -28,7 +28,7 @@
 use std::time::Instant;
 
 use paleomech_engine::model::Model;
-use paleomech_engine::paths::evaluator::{PathScratch, PathValues};
+use paleomech_engine::paths::evaluator::{BitsDigest, PathScratch, PathValues, uniform_poses};
 use paleomech_engine::paths::path::{PathModel, WrapHistory};
 
 /// Command-line options.
@@ -102,48 +102,10 @@ fn poses_from_file(model: &Model, path: &str) -> Result<Vec<Vec<f64>>, Box<dyn s
         .collect())
 }
 
-/// `n` poses uniform in the coordinate ranges (rad or m), locked coordinates at their default;
-/// draw (pose i, coordinate k) is `sweep::random::uniform(seed, k, i)`.
-fn random_poses(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    use paleomech_engine::sweep::random::uniform;
-    (0..n)
-        .map(|i| {
-            model
-                .coordinates
-                .iter()
-                .enumerate()
-                .map(|(k, c)| {
-                    if c.locked {
-                        c.default
-                    } else {
-                        let u = uniform(seed, k as u64, i as u64);
-                        c.range[0] + u * (c.range[1] - c.range[0])
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// FNV-1a over the bits of a sequence of numbers.
-#[derive(Clone, Copy)]
-struct Fnv(u64);
-
-impl Fnv {
-    fn new() -> Fnv {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-    fn add(&mut self, v: f64) {
-        for b in v.to_bits().to_le_bytes() {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-}
-
 /// One pass over every pose with the chosen API; returns (checksum, digest).
 fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), String> {
     let mut checksum = 0.0;
-    let mut digest = Fnv::new();
+    let mut digest = BitsDigest::default();
     let mut add = |length: f64, arms: &[f64]| {
         checksum += length + arms.iter().sum::<f64>();
         if o.digest {
@@ -194,7 +156,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = paleomech_osim::import_osim(o.model.as_ref())?.model;
     let qs = match &o.poses_file {
         Some(f) => poses_from_file(&model, f)?,
-        None => random_poses(&model, o.poses, o.seed),
+        None => uniform_poses(&model, o.poses, o.seed),
     };
     let pm = PathModel::new(&model)?;
     let mut all = Vec::with_capacity(o.repeat);
