@@ -89,6 +89,9 @@ pub(crate) struct MuscleWork {
     memo: Vec<(usize, [u64; 6], WrapResult)>,
     /// ∂(current point)/∂q_k, point-major over the muscle's coordinates (ground frame, m).
     dpoints: Vec<DVec3>,
+    /// Unit vector of each straight segment that carries tension to its ends' bodies (`None`:
+    /// both ends on one body and fixed there, or zero length).
+    units: Vec<Option<DVec3>>,
 }
 
 /// Where a current path point comes from.
@@ -397,6 +400,7 @@ impl PathModel {
             poses,
             partials,
             &mut work.dpoints,
+            &mut work.units,
             moment_arms,
         );
         length
@@ -629,8 +633,9 @@ impl PathModel {
     /// towards b and b towards a; tangent points are fixed on the wrap body, moving points add
     /// their own ∂location/∂q. Only the muscle's own coordinates are summed (every other column
     /// of its bodies' pose partials is zero); the other entries of `r` are set to zero.
-    /// ∂p/∂q_k of every current point is computed once into `dpoints`, and only where the
-    /// point's body depends on q_k (elsewhere it is exactly zero, which adds nothing to r).
+    /// ∂p/∂q_k of every point that ends such a segment is computed once into `dpoints`, and
+    /// only where the point's body depends on q_k (elsewhere it is exactly zero, which adds
+    /// nothing to r).
     #[allow(clippy::too_many_arguments)]
     fn virtual_work_moment_arms(
         &self,
@@ -640,6 +645,7 @@ impl PathModel {
         poses: &[DAffine3],
         partials: &[Vec<AffineDerivative>],
         dpoints: &mut Vec<DVec3>,
+        units: &mut Vec<Option<DVec3>>,
         r: &mut [f64],
     ) {
         r.fill(0.0);
@@ -650,34 +656,40 @@ impl PathModel {
             },
             PointSource::WrapTangent { .. } => None,
         };
-        let coordinates = &m.coordinates;
-        let nc = coordinates.len();
-        dpoints.clear();
-        for p in points {
-            let dloc = moving_kind(p).map(|(base, comps)| moving_location(base, comps, q).1);
-            for &k in coordinates {
-                let mut d = if self.tree.depends_on(p.body, k) {
-                    partials[p.body][k].apply_point(p.local)
-                } else {
-                    DVec3::ZERO
-                };
-                if let Some(dloc) = &dloc {
-                    d += poses[p.body].matrix3 * dloc.get(k);
-                }
-                dpoints.push(d);
-            }
-        }
-        for (s, pair) in points.windows(2).enumerate() {
+        units.clear();
+        units.extend(points.windows(2).map(|pair| {
             let (a, b) = (&pair[0], &pair[1]);
             if a.body == b.body && moving_kind(a).is_none() && moving_kind(b).is_none() {
-                continue;
+                return None;
             }
             let seg = b.position - a.position;
             let len = seg.length();
-            if len <= 0.0 {
+            // As before: a NaN length still counts (and spreads the NaN).
+            if len <= 0.0 { None } else { Some(seg / len) }
+        }));
+        let coordinates = &m.coordinates;
+        let nc = coordinates.len();
+        dpoints.clear();
+        dpoints.resize(points.len() * nc, DVec3::ZERO);
+        for (i, p) in points.iter().enumerate() {
+            let before = i > 0 && units[i - 1].is_some();
+            if !before && units.get(i).is_none_or(Option::is_none) {
                 continue;
             }
-            let u = seg / len;
+            let dloc = moving_kind(p).map(|(base, comps)| moving_location(base, comps, q).1);
+            for (&k, d) in coordinates.iter().zip(&mut dpoints[i * nc..(i + 1) * nc]) {
+                if self.tree.depends_on(p.body, k) {
+                    *d = partials[p.body][k].apply_point(p.local);
+                }
+                if let Some(dloc) = &dloc {
+                    *d += poses[p.body].matrix3 * dloc.get(k);
+                }
+            }
+        }
+        for (s, u) in units.iter().enumerate() {
+            let Some(u) = *u else {
+                continue;
+            };
             let da = &dpoints[s * nc..(s + 1) * nc];
             let db = &dpoints[(s + 1) * nc..(s + 2) * nc];
             for ((&k, da), db) in coordinates.iter().zip(da).zip(db) {

@@ -6,7 +6,7 @@
 //! ```text
 //! cargo run --release -p paleomech-osim --example paths_at_poses -- MODEL.osim POSES.json
 //! cargo run --release -p paleomech-osim --example paths_at_poses -- MODEL.osim --poses N
-//!     [--seed S] [--repeat R] [--api full|values|batch] [--threads T] [--digest]
+//!     [--seed S] [--repeat R] [--api full|values|batch] [--threads T] [--digest] [--geodesic]
 //! ```
 //!
 //! - `POSES.json`: `{"coordinates": [...], "poses": [[q...], ...]}`, SI units, model coordinate
@@ -19,6 +19,8 @@
 //!   (default 1).
 //! - `--repeat R`: times the whole set R times and reports every repetition's seconds and the
 //!   minimum (the checksum is of the last repetition).
+//! - `--geodesic`: evaluates the model in the exact-geodesic wrap mode instead of OpenSim's (the
+//!   import's default).
 //! - `--digest`: also prints the `evaluator::BitsDigest` of every length and moment arm in pose
 //!   and muscle order (`plugins/osim/tests/fast_paths.rs` pins it).
 //!
@@ -30,6 +32,7 @@ use std::time::Instant;
 use paleomech_engine::model::Model;
 use paleomech_engine::paths::evaluator::{BitsDigest, PathScratch, PathValues, uniform_poses};
 use paleomech_engine::paths::path::{PathModel, WrapHistory};
+use paleomech_engine::paths::wrap::WrapMode;
 
 /// Command-line options.
 struct Options {
@@ -41,11 +44,12 @@ struct Options {
     api: String,
     threads: usize,
     digest: bool,
+    geodesic: bool,
 }
 
 fn parse() -> Result<Options, String> {
     let usage = "usage: paths_at_poses MODEL.osim (POSES.json | --poses N) [--seed S] \
-                 [--repeat R] [--api full|values|batch] [--threads T] [--digest]";
+                 [--repeat R] [--api full|values|batch] [--threads T] [--digest] [--geodesic]";
     let mut args = std::env::args().skip(1);
     let mut o = Options {
         model: args.next().ok_or(usage)?,
@@ -56,6 +60,7 @@ fn parse() -> Result<Options, String> {
         api: "full".into(),
         threads: 1,
         digest: false,
+        geodesic: false,
     };
     while let Some(a) = args.next() {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value; {usage}"));
@@ -67,6 +72,7 @@ fn parse() -> Result<Options, String> {
             "--threads" => o.threads = (number(value("--threads")?)? as usize).max(1),
             "--api" => o.api = value("--api")?,
             "--digest" => o.digest = true,
+            "--geodesic" => o.geodesic = true,
             s if !s.starts_with("--") && o.poses_file.is_none() => o.poses_file = Some(s.into()),
             s => return Err(format!("unknown argument '{s}'; {usage}")),
         }
@@ -153,7 +159,10 @@ fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), Strin
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let o = parse()?;
-    let model = paleomech_osim::import_osim(o.model.as_ref())?.model;
+    let mut model = paleomech_osim::import_osim(o.model.as_ref())?.model;
+    if o.geodesic {
+        model.wrap_mode = WrapMode::Geodesic;
+    }
     let qs = match &o.poses_file {
         Some(f) => poses_from_file(&model, f)?,
         None => uniform_poses(&model, o.poses, o.seed),
