@@ -13,7 +13,11 @@ in the coordinate ranges: `PathModel::evaluate_values` per pose on one thread (l
 virtual-work moment arms of every muscle about every coordinate), and `PathModel::evaluate_many`
 over all N poses on a rayon pool of 1 and of 2 threads. The examples' timers exclude model import.
 
-Each repetition runs MuJoCo, then Paleomech single thread, then the batch API on 1 and 2 threads;
+Also Paleomech with the model switched to exact-geodesic wrapping (`--geodesic`), the algorithm
+family MuJoCo uses, for reference (the ratio line is OpenSim mode, as imported).
+
+Each repetition runs MuJoCo, then Paleomech single thread (both wrap modes), then the batch API
+on 1 and 2 threads;
 the summary reports the minimum over repetitions of each, and the last line is
 `ratio_paleomech_over_mujoco: X` (Paleomech single thread / MuJoCo, minima).
 
@@ -120,11 +124,12 @@ def build_paleomech(repo):
     return os.path.join(target, "release", "examples", "paths_at_poses")
 
 
-def time_paleomech(exe, repo, n, api, threads=1):
+def time_paleomech(exe, repo, n, api, threads=1, geodesic=False):
     """The example's report for n random poses with `api`: seconds = the fastest of three passes
     in one process (model import excluded; the first pass warms caches and buffers)."""
     out = subprocess.run([exe, os.path.join(repo, MODEL), "--poses", str(n), "--seed", str(SEED),
-                          "--api", api, "--threads", str(threads), "--repeat", "3"],
+                          "--api", api, "--threads", str(threads), "--repeat", "3"]
+                         + (["--geodesic"] if geodesic else []),
                          cwd=repo, check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -147,21 +152,22 @@ def main():
     print("MyoLeg (MuJoCo %s): %d tendons, %d wrap elements, %d joints; Rajagopal2016 (Paleomech): "
           "80 muscles x 39 coordinates; %d poses, %d repetitions, interleaved"
           % (mujoco.__version__, m.ntendon, m.nwrap, m.njnt, a.poses, a.repetitions))
-    runs = {"mujoco": [], "paleomech": [], "batch1": [], "batch2": []}
+    runs = {"mujoco": [], "paleomech": [], "geodesic": [], "batch1": [], "batch2": []}
     for r in range(a.repetitions):
-        t_mj = time_mujoco(m, d, poses)
-        t_pm = time_paleomech(exe, repo, a.poses, "values")["seconds"]
-        t_b1 = time_paleomech(exe, repo, a.poses, "batch", 1)["seconds"]
-        t_b2 = time_paleomech(exe, repo, a.poses, "batch", 2)["seconds"]
-        for k, t in zip(runs, (t_mj, t_pm, t_b1, t_b2)):
-            runs[k].append(t)
-        print("rep %d: MuJoCo %.1f us/pose, Paleomech %.1f us/pose, batch 1 thread %.1f us/pose, "
-              "batch 2 threads %.1f us/pose"
-              % (r, *(1e6 * t / a.poses for t in (t_mj, t_pm, t_b1, t_b2))))
+        t = [time_mujoco(m, d, poses),
+             time_paleomech(exe, repo, a.poses, "values")["seconds"],
+             time_paleomech(exe, repo, a.poses, "values", geodesic=True)["seconds"],
+             time_paleomech(exe, repo, a.poses, "batch", 1)["seconds"],
+             time_paleomech(exe, repo, a.poses, "batch", 2)["seconds"]]
+        for k, v in zip(runs, t):
+            runs[k].append(v)
+        print("rep %d: MuJoCo %.1f us/pose; Paleomech %.1f us/pose (geodesic wrapping %.1f), "
+              "batch %.1f us/pose on 1 thread, %.1f on 2" % (r, *(1e6 * v / a.poses for v in t)))
     best = {k: 1e6 * min(v) / a.poses for k, v in runs.items()}
-    print("minimum over repetitions, per pose: MuJoCo %.1f us, Paleomech %.1f us (single thread), "
-          "Paleomech batch %.1f us (1 thread), %.1f us (2 threads)"
-          % (best["mujoco"], best["paleomech"], best["batch1"], best["batch2"]))
+    print("minimum over repetitions, per pose: MuJoCo %.1f us; Paleomech %.1f us single thread "
+          "(%.1f us with geodesic wrapping), batch %.1f us on 1 thread, %.1f us on 2 threads"
+          % tuple(best[k] for k in runs))
+    print("ratio_paleomech_geodesic_over_mujoco: %.2f" % (best["geodesic"] / best["mujoco"]))
     print("ratio_paleomech_batch2_over_mujoco: %.2f" % (best["batch2"] / best["mujoco"]))
     print("ratio_paleomech_over_mujoco: %.2f" % (best["paleomech"] / best["mujoco"]))
     return 0

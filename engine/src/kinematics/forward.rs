@@ -7,7 +7,7 @@
 //! Coordinate couplers (OpenSim `CoordinateCouplerConstraint`) make a dependent coordinate a
 //! function of an independent one; derivatives are then total derivatives.
 
-use glam::DAffine3;
+use glam::{DAffine3, DMat3};
 
 use super::functions::CoordinateFunction;
 use super::spatial_transform::{AffineDerivative, SpatialTransform};
@@ -286,43 +286,89 @@ impl KinematicTree {
         poses: &[DAffine3],
         d: &mut Vec<Vec<AffineDerivative>>,
     ) {
+        self.shape_partials(d);
+        for j in 0..self.joints.len() {
+            let rotations = self.joints[j].transform.rotations(q);
+            let local = self.joint_local_with(j, &rotations, q);
+            self.joint_columns(j, q, &rotations, &local, &poses[self.joints[j].parent], d);
+        }
+        self.chain_couplers(q, d);
+    }
+
+    /// [`KinematicTree::poses_into`] and [`KinematicTree::pose_partials_into`] in one pass over
+    /// the joints (each joint's rotations and local transform computed once; same bits).
+    pub fn poses_and_partials_into(
+        &self,
+        q: &[f64],
+        poses: &mut Vec<DAffine3>,
+        d: &mut Vec<Vec<AffineDerivative>>,
+    ) {
+        poses.clear();
+        poses.resize(self.body_count, DAffine3::IDENTITY);
+        self.shape_partials(d);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let rotations = joint.transform.rotations(q);
+            let local = self.joint_local_with(j, &rotations, q);
+            let parent = poses[joint.parent];
+            poses[joint.child] = parent * local;
+            self.joint_columns(j, q, &rotations, &local, &parent, d);
+        }
+        self.chain_couplers(q, d);
+    }
+
+    /// Reshapes `d` to bodies × coordinates of zeros unless it has that shape already.
+    fn shape_partials(&self, d: &mut Vec<Vec<AffineDerivative>>) {
         let n = self.coordinate_count;
         if d.len() != self.body_count || d.iter().any(|b| b.len() != n) {
             *d = vec![vec![AffineDerivative::ZERO; n]; self.body_count];
         }
-        for (j, joint) in self.joints.iter().enumerate() {
-            let local = self.joint_local(j, q);
-            let rotations = joint.transform.rotations(q);
-            let right = self.child_offset_inverse[j];
-            let left = joint.parent_offset;
-            let (parent, child) = if joint.parent < joint.child {
-                let (a, b) = d.split_at_mut(joint.child);
-                (&a[joint.parent], &mut b[0])
-            } else {
-                let (a, b) = d.split_at_mut(joint.parent);
-                (&b[0], &mut a[joint.child])
-            };
-            for &(k, column) in &self.columns[j] {
-                if column == Column::Coupled {
-                    // Only a coupler's chain rule below writes this column.
-                    child[k] = AffineDerivative::ZERO;
-                    continue;
-                }
-                let dlocal = if column == Column::Own {
-                    let dfm = joint.transform.partial_with(&rotations, q, k);
-                    AffineDerivative {
-                        matrix: left.matrix3 * dfm.matrix * right.matrix3,
-                        translation: left.matrix3
-                            * (dfm.matrix * right.translation + dfm.translation),
-                    }
-                } else {
-                    AffineDerivative::ZERO
-                };
-                child[k] =
-                    AffineDerivative::product(&poses[joint.parent], &parent[k], &local, &dlocal);
+    }
+
+    /// The pose-partial columns of joint `j`'s child (before couplers), by the product rule
+    /// from its parent's (`parent_pose` = the parent's global pose) and the joint's own
+    /// ∂X_FM/∂q_k (`rotations` and `local` of the joint at `q`).
+    fn joint_columns(
+        &self,
+        j: usize,
+        q: &[f64],
+        rotations: &[DMat3; 3],
+        local: &DAffine3,
+        parent_pose: &DAffine3,
+        d: &mut [Vec<AffineDerivative>],
+    ) {
+        let joint = &self.joints[j];
+        let right = self.child_offset_inverse[j];
+        let left = joint.parent_offset;
+        let (parent, child) = if joint.parent < joint.child {
+            let (a, b) = d.split_at_mut(joint.child);
+            (&a[joint.parent], &mut b[0])
+        } else {
+            let (a, b) = d.split_at_mut(joint.parent);
+            (&b[0], &mut a[joint.child])
+        };
+        for &(k, column) in &self.columns[j] {
+            if column == Column::Coupled {
+                // Only a coupler's chain rule writes this column.
+                child[k] = AffineDerivative::ZERO;
+                continue;
             }
+            let dlocal = if column == Column::Own {
+                let dfm = joint.transform.partial_with(rotations, q, k);
+                AffineDerivative {
+                    matrix: left.matrix3 * dfm.matrix * right.matrix3,
+                    translation: left.matrix3 * (dfm.matrix * right.translation + dfm.translation),
+                }
+            } else {
+                AffineDerivative::ZERO
+            };
+            child[k] = AffineDerivative::product(parent_pose, &parent[k], local, &dlocal);
         }
-        // Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep.
+    }
+
+    /// Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep, for the bodies whose column of
+    /// the dependent can be non-zero.
+    fn chain_couplers(&self, q: &[f64], d: &mut [Vec<AffineDerivative>]) {
+        let n = self.coordinate_count;
         for c in &self.couplers {
             let slope = c.function.value_and_slope(q[c.independent]).1;
             for (b, body) in d.iter_mut().enumerate() {
@@ -339,8 +385,13 @@ impl KinematicTree {
 
     /// X_parent,child = X_parent,F · X_FM(q) · X_child,M⁻¹ of joint `j` (topological order).
     fn joint_local(&self, j: usize, q: &[f64]) -> DAffine3 {
+        self.joint_local_with(j, &self.joints[j].transform.rotations(q), q)
+    }
+
+    /// [`KinematicTree::joint_local`] given the joint's rotation factors at `q`.
+    fn joint_local_with(&self, j: usize, rotations: &[DMat3; 3], q: &[f64]) -> DAffine3 {
         let joint = &self.joints[j];
-        joint.parent_offset * joint.transform.pose(q) * self.child_offset_inverse[j]
+        joint.parent_offset * joint.transform.pose_with(rotations, q) * self.child_offset_inverse[j]
     }
 }
 

@@ -135,9 +135,13 @@ impl SpatialTransform {
 
     /// Pose X_FM of the child (mobilised) frame M in the parent frame F.
     pub fn pose(&self, q: &[f64]) -> DAffine3 {
-        let r = self.rotations.iter().fold(DMat3::IDENTITY, |acc, a| {
-            acc * rotation_about(a.axis, a.value(q))
-        });
+        self.pose_with(&self.rotations(q), q)
+    }
+
+    /// [`SpatialTransform::pose`] given the rotation factors of [`SpatialTransform::rotations`]
+    /// at the same `q`.
+    pub fn pose_with(&self, rotations: &[DMat3; 3], q: &[f64]) -> DAffine3 {
+        let r = rotations.iter().fold(DMat3::IDENTITY, |acc, m| acc * *m);
         let p = self
             .translations
             .iter()

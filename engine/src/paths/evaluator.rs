@@ -90,8 +90,7 @@ impl PathModel {
         qs.clear();
         qs.extend_from_slice(q);
         tree.apply_couplers(qs);
-        tree.poses_into(qs, poses);
-        tree.pose_partials_into(qs, poses, partials);
+        tree.poses_and_partials_into(qs, poses, partials);
         for (i, length) in out.lengths.iter_mut().enumerate() {
             let arms = &mut out.moment_arms[i * n..(i + 1) * n];
             *length = self.muscle_values(i, qs, poses, partials, history, work, false, arms);
@@ -104,17 +103,25 @@ impl PathModel {
     /// depend on the order or the number of threads: `result[p]` equals
     /// [`PathModel::evaluate_values`] at `qs[p]` with `WrapHistory::new`.
     pub fn evaluate_many(&self, qs: &[Vec<f64>]) -> Vec<PathValues> {
-        qs.par_iter()
-            .map_init(
-                || (WrapHistory::new(self), PathScratch::new()),
-                |(history, scratch), q| {
-                    history.clear();
-                    let mut out = PathValues::new(self);
-                    self.evaluate_values(q, history, scratch, &mut out);
-                    out
-                },
-            )
-            .collect()
+        // Chunks of poses share one set of buffers (a few chunks per thread balance the load).
+        let chunk = qs.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+        let chunks: Vec<Vec<PathValues>> = qs
+            .par_chunks(chunk)
+            .map(|poses| {
+                let mut history = WrapHistory::new(self);
+                let mut scratch = PathScratch::new();
+                poses
+                    .iter()
+                    .map(|q| {
+                        history.clear();
+                        let mut out = PathValues::new(self);
+                        self.evaluate_values(q, &mut history, &mut scratch, &mut out);
+                        out
+                    })
+                    .collect()
+            })
+            .collect();
+        chunks.into_iter().flatten().collect()
     }
 }
 
