@@ -1,11 +1,13 @@
 //! Muscle-path evaluation: length + virtual-work moment arms about every coordinate, for one
 //! muscle with one wrap of each type (both wrap modes) and for the 33-MTU *Coelophysis* limb of
-//! the default scene at one pose. `cargo bench -p paleomech-engine --bench paths`.
+//! the default scene at one pose (the display evaluation and the lean `evaluate_values`).
+//! `cargo bench -p paleomech-engine --bench paths`.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use paleomech_engine::paths::evaluator::{PathScratch, PathValues};
 use paleomech_engine::paths::path::{PathModel, WrapHistory};
 use paleomech_engine::paths::wrap::WrapStatus;
 use paleomech_engine::scene::{load_scene, load_scene_source};
@@ -82,6 +84,11 @@ fn paths(c: &mut Criterion) {
     let mut h = WrapHistory::new(&pm);
     g.bench_function("coelophysis_33_muscles_one_pose", |b| {
         b.iter(|| pm.evaluate(black_box(&q), &mut h))
+    });
+    // Lengths and moment arms only, into reused buffers (issue 22).
+    let (mut scratch, mut out) = (PathScratch::new(), PathValues::new(&pm));
+    g.bench_function("coelophysis_33_muscles_one_pose_values", |b| {
+        b.iter(|| pm.evaluate_values(black_box(&q), &mut h, &mut scratch, &mut out))
     });
     g.finish();
 }

@@ -335,14 +335,7 @@ impl PathModel {
         partials: &[Vec<AffineDerivative>],
         history: &mut WrapHistory,
     ) -> MusclePathResult {
-        self.evaluate_muscle_with(
-            i,
-            q,
-            poses,
-            partials,
-            history,
-            &mut MuscleWork::default(),
-        )
+        self.evaluate_muscle_with(i, q, poses, partials, history, &mut MuscleWork::default())
     }
 
     /// [`PathModel::evaluate_muscle`] with the caller's assembly buffers.
@@ -586,7 +579,12 @@ impl PathModel {
                     points.insert(s + 1, r2);
                     points.insert(s + 1, r1);
                     if want_arcs {
-                        arcs[w].extend(result.surface_points.iter().map(|p| x_gw.transform_point3(*p)));
+                        arcs[w].extend(
+                            result
+                                .surface_points
+                                .iter()
+                                .map(|p| x_gw.transform_point3(*p)),
+                        );
                     }
                     wrap_lengths[w] = result.wrap_length;
                     previous[w] = Some(result);

@@ -78,6 +78,7 @@ fn angle_between(a: DVec3, b: DVec3) -> f64 {
 }
 
 /// The spiral of OpenSim's `_make_spiral_path` between r1 and r2.
+#[derive(Clone, Copy)]
 struct Spiral {
     r1a: DVec3,
     axial: DVec3,
@@ -110,6 +111,19 @@ impl Spiral {
         }
     }
 
+    /// The same spiral between tangent points at heights `z1`, `z2` (the same plane positions):
+    /// only the axial rise changes. Bit for bit [`Spiral::new`] of points whose x and y are those
+    /// this spiral was built from.
+    fn at_heights(&self, z1: f64, z2: f64) -> Spiral {
+        let r1a = DVec3::new(0.0, 0.0, z1);
+        let r2a = DVec3::new(0.0, 0.0, z2);
+        Spiral {
+            r1a,
+            axial: r2a - r1a,
+            ..*self
+        }
+    }
+
     /// Helix length sqrt((Rθ)² + Δz²), m.
     fn length(&self) -> f64 {
         (self.radius * self.theta).hypot(self.axial.length())
@@ -137,9 +151,9 @@ fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
     let pr = (*r - pt).normalize_or_zero();
     let rw = (w - *r).normalize_or_zero();
     let (a, b) = (pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0));
-    if !((a - b).abs() > TANGENCY_THRESHOLD + 1e-9)
-        && (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD
-    {
+    // NaN cosines are not "far apart": they go to the angle test, as before.
+    let far_apart = (a - b).abs() > TANGENCY_THRESHOLD + 1e-9;
+    if !far_apart && (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD {
         return false;
     }
     let p_a = DVec3::new(r.x, r.y, pt.z);
@@ -168,8 +182,18 @@ fn refine_tangent_heights(
     radius: f64,
     long_wrap: bool,
 ) -> (DVec3, DVec3) {
+    // The adjustments move r1 and r2 along the axis only (their x and y keep their bits), so
+    // the spiral's plane geometry (two normalisations, an acos) is rebuilt only if they change.
+    let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
+    let mut built = plane(r1, r2);
+    let mut sp = Spiral::new(r1, r2, radius, long_wrap);
     for _ in 0..MAX_TANGENCY_ITERATIONS {
-        let sp = Spiral::new(r1, r2, radius, long_wrap);
+        if plane(r1, r2) == built {
+            sp = sp.at_heights(r1.z, r2.z);
+        } else {
+            built = plane(r1, r2);
+            sp = Spiral::new(r1, r2, radius, long_wrap);
+        }
         let length = sp.length();
         let n = (length / 0.002) as usize;
         if n < 2 || !length.is_finite() {

@@ -7,8 +7,9 @@
 use glam::{DQuat, DVec2, DVec3};
 
 use super::wrap::{
-    WrapContext, WrapMode, WrapResult, WrapShapeError, WrapSide, WrapSphere, WrapStatus, WrapSurface,
-    all_finite, check_positive, display_point_count, dsign, opensim_axis_sign, side_direction,
+    WrapContext, WrapMode, WrapResult, WrapShapeError, WrapSide, WrapSphere, WrapStatus,
+    WrapSurface, all_finite, check_positive, display_point_count, dsign, opensim_axis_sign,
+    side_direction,
 };
 use super::wrap_circle::{CircleWrapOutcome, wrap_circle_2d};
 

@@ -69,7 +69,10 @@ fn digest_many(pm: &PathModel, qs: &[Vec<f64>], threads: usize) -> u64 {
 #[test]
 fn every_api_gives_the_bits_of_the_evaluation_before_issue_22() {
     let cases = [
-        ("tests/data/opensim/Rajagopal2016.osim", 0xa44f_9d08_b1e6_6ef5),
+        (
+            "tests/data/opensim/Rajagopal2016.osim",
+            0xa44f_9d08_b1e6_6ef5,
+        ),
         ("tests/data/opensim/arm26.osim", 0xb776_c967_1555_5999),
         (
             "tests/data/opensim/gait2392_millard2012muscle.osim",
@@ -88,8 +91,16 @@ fn every_api_gives_the_bits_of_the_evaluation_before_issue_22() {
         assert_eq!(digest_values(&pm, &qs), before, "{rel}: evaluate_values");
         // These models have no sphere in OpenSim mode, the only wrap that reads the history,
         // so the batch (every pose from an empty history) gives the same bits.
-        assert_eq!(digest_many(&pm, &qs, 1), before, "{rel}: evaluate_many, 1 thread");
-        assert_eq!(digest_many(&pm, &qs, 2), before, "{rel}: evaluate_many, 2 threads");
+        assert_eq!(
+            digest_many(&pm, &qs, 1),
+            before,
+            "{rel}: evaluate_many, 1 thread"
+        );
+        assert_eq!(
+            digest_many(&pm, &qs, 2),
+            before,
+            "{rel}: evaluate_many, 2 threads"
+        );
     }
 }
 
@@ -104,7 +115,11 @@ fn moment_arms_outside_a_muscles_coordinates_are_zero() {
     for q in uniform_poses(&m, 10, 7) {
         for (i, r) in pm.evaluate(&q, &mut history).iter().enumerate() {
             let own = pm.muscle_coordinates(i);
-            assert!(own.len() < n, "{}: spans every coordinate", m.muscles[i].name);
+            assert!(
+                own.len() < n,
+                "{}: spans every coordinate",
+                m.muscles[i].name
+            );
             for (k, a) in r.moment_arms.iter().enumerate() {
                 if !own.contains(&k) {
                     assert_eq!(a.to_bits(), 0, "{} about {k}", m.muscles[i].name);
