@@ -7,7 +7,7 @@
 //! Coordinate couplers (OpenSim `CoordinateCouplerConstraint`) make a dependent coordinate a
 //! function of an independent one; derivatives are then total derivatives.
 
-use glam::DAffine3;
+use glam::{DAffine3, DMat3};
 
 use super::functions::CoordinateFunction;
 use super::spatial_transform::{AffineDerivative, SpatialTransform};
@@ -84,6 +84,26 @@ pub struct KinematicTree {
     /// Original index (as given to [`KinematicTree::new`]) of each joint in `joints`.
     order: Vec<usize>,
     couplers: Vec<CoordinateCoupler>,
+    /// Per joint (topological order): X_child,M⁻¹.
+    child_offset_inverse: Vec<DAffine3>,
+    /// Per body: the coordinates whose pose-partial column can be non-zero (sorted): the chain
+    /// plus, for every coupler whose dependent is in it, the independent.
+    dependence: Vec<Vec<usize>>,
+    /// `depends[body * coordinate_count + k]`: k is in `dependence[body]`.
+    depends: Vec<bool>,
+    /// Per joint (topological order): the child's dependence columns and how each is formed.
+    columns: Vec<Vec<(usize, Column)>>,
+}
+
+/// How one pose-partial column of a joint's child is formed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Column {
+    /// The joint's own transform reads the coordinate (product rule with its own partial).
+    Own,
+    /// Only the parent's pose depends on it (product rule, zero local partial).
+    Inherited,
+    /// Zero until a coupler's chain rule adds to it.
+    Coupled,
 }
 
 impl KinematicTree {
@@ -149,14 +169,75 @@ impl KinematicTree {
                 return Err(TreeError::NotConnected(remaining));
             }
         }
-        let sorted = order.iter().map(|&j| joints[j].clone()).collect();
+        let sorted: Vec<TreeJoint> = order.iter().map(|&j| joints[j].clone()).collect();
+        let own: Vec<Vec<usize>> = sorted.iter().map(|j| j.transform.coordinates()).collect();
+        // Coordinates on each body's chain from ground (sorted), before couplers.
+        let mut chain: Vec<Vec<usize>> = vec![Vec::new(); body_count];
+        for (joint, own) in sorted.iter().zip(&own) {
+            let mut c = chain[joint.parent].clone();
+            c.extend_from_slice(own);
+            c.sort_unstable();
+            c.dedup();
+            chain[joint.child] = c;
+        }
+        let mut dependence = chain.clone();
+        for d in &mut dependence {
+            for c in &couplers {
+                if d.contains(&c.dependent) && !d.contains(&c.independent) {
+                    d.push(c.independent);
+                }
+            }
+            d.sort_unstable();
+        }
+        let mut depends = vec![false; body_count * coordinate_count];
+        for (b, d) in dependence.iter().enumerate() {
+            for &k in d {
+                depends[b * coordinate_count + k] = true;
+            }
+        }
+        let columns = sorted
+            .iter()
+            .zip(&own)
+            .map(|(joint, own)| {
+                dependence[joint.child]
+                    .iter()
+                    .map(|&k| {
+                        let kind = if own.contains(&k) {
+                            Column::Own
+                        } else if chain[joint.child].contains(&k) {
+                            Column::Inherited
+                        } else {
+                            Column::Coupled
+                        };
+                        (k, kind)
+                    })
+                    .collect()
+            })
+            .collect();
         Ok(KinematicTree {
+            columns,
             body_count,
             coordinate_count,
+            child_offset_inverse: sorted.iter().map(|j| j.child_offset.inverse()).collect(),
             joints: sorted,
             order,
             couplers,
+            dependence,
+            depends,
         })
+    }
+
+    /// Whether coordinate `k` is in [`KinematicTree::body_dependence`] of `body` (constant
+    /// time).
+    pub fn depends_on(&self, body: usize, k: usize) -> bool {
+        self.depends[body * self.coordinate_count + k]
+    }
+
+    /// The coordinates (sorted indices) whose column of [`KinematicTree::pose_partials`] can be
+    /// non-zero for `body`: those of the joints between ground and the body, plus the independent
+    /// coordinate of every coupler whose dependent is among them. Every other column is zero.
+    pub fn body_dependence(&self, body: usize) -> &[usize] {
+        &self.dependence[body]
     }
 
     /// Number of bodies including ground.
@@ -190,57 +271,146 @@ impl KinematicTree {
     /// coordinate count; dependent coordinates must already be resolved, see
     /// [`KinematicTree::apply_couplers`]).
     pub fn poses(&self, q: &[f64]) -> Vec<DAffine3> {
-        let mut poses = vec![DAffine3::IDENTITY; self.body_count];
-        for joint in &self.joints {
-            poses[joint.child] = poses[joint.parent] * joint_local(joint, q);
-        }
+        let mut poses = Vec::new();
+        self.poses_into(q, &mut poses);
         poses
+    }
+
+    /// [`KinematicTree::poses`] into `poses`, reusing its storage (resized to the body count).
+    pub fn poses_into(&self, q: &[f64], poses: &mut Vec<DAffine3>) {
+        poses.clear();
+        poses.resize(self.body_count, DAffine3::IDENTITY);
+        for (j, joint) in self.joints.iter().enumerate() {
+            poses[joint.child] = poses[joint.parent] * self.joint_local(j, q);
+        }
     }
 
     /// d(X_G,body)/dq_k for every body and coordinate: `result[body][k]`. With couplers, the
     /// column of an independent coordinate is the total derivative (its dependents follow).
+    /// Only the columns of [`KinematicTree::body_dependence`] are computed; the others are zero.
     pub fn pose_partials(&self, q: &[f64], poses: &[DAffine3]) -> Vec<Vec<AffineDerivative>> {
-        let n = self.coordinate_count;
-        let mut d = vec![vec![AffineDerivative::ZERO; n]; self.body_count];
-        for joint in &self.joints {
-            let local = joint_local(joint, q);
-            let own = joint.transform.coordinates();
-            let parent_partials = d[joint.parent].clone();
-            for (k, (dchild, dparent)) in
-                d[joint.child].iter_mut().zip(&parent_partials).enumerate()
-            {
-                let dlocal = if own.contains(&k) {
-                    let dfm = joint.transform.partial(q, k);
-                    let left = joint.parent_offset;
-                    let right = joint.child_offset.inverse();
-                    AffineDerivative {
-                        matrix: left.matrix3 * dfm.matrix * right.matrix3,
-                        translation: left.matrix3
-                            * (dfm.matrix * right.translation + dfm.translation),
-                    }
-                } else {
-                    AffineDerivative::ZERO
-                };
-                *dchild = AffineDerivative::product(&poses[joint.parent], dparent, &local, &dlocal);
-            }
+        let mut d = Vec::new();
+        self.pose_partials_into(q, poses, &mut d);
+        d
+    }
+
+    /// [`KinematicTree::pose_partials`] into `d`, reusing its storage: `d` is reshaped to
+    /// bodies × coordinates (zeros) when it has another shape, and afterwards only the columns
+    /// of [`KinematicTree::body_dependence`] are written (the others are zero and stay so).
+    /// Inputs: resolved coordinates `q` (rad or m) and the poses of [`KinematicTree::poses`].
+    pub fn pose_partials_into(
+        &self,
+        q: &[f64],
+        poses: &[DAffine3],
+        d: &mut Vec<Vec<AffineDerivative>>,
+    ) {
+        self.shape_partials(d);
+        for j in 0..self.joints.len() {
+            let rotations = self.joints[j].transform.rotations(q);
+            let local = self.joint_local_with(j, &rotations, q);
+            self.joint_columns(j, q, &rotations, &local, &poses[self.joints[j].parent], d);
         }
-        // Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep.
+        self.chain_couplers(q, d);
+    }
+
+    /// [`KinematicTree::poses_into`] and [`KinematicTree::pose_partials_into`] in one pass over
+    /// the joints (each joint's rotations and local transform computed once; same bits).
+    pub fn poses_and_partials_into(
+        &self,
+        q: &[f64],
+        poses: &mut Vec<DAffine3>,
+        d: &mut Vec<Vec<AffineDerivative>>,
+    ) {
+        poses.clear();
+        poses.resize(self.body_count, DAffine3::IDENTITY);
+        self.shape_partials(d);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let rotations = joint.transform.rotations(q);
+            let local = self.joint_local_with(j, &rotations, q);
+            let parent = poses[joint.parent];
+            poses[joint.child] = parent * local;
+            self.joint_columns(j, q, &rotations, &local, &parent, d);
+        }
+        self.chain_couplers(q, d);
+    }
+
+    /// Reshapes `d` to bodies × coordinates of zeros unless it has that shape already.
+    fn shape_partials(&self, d: &mut Vec<Vec<AffineDerivative>>) {
+        let n = self.coordinate_count;
+        if d.len() != self.body_count || d.iter().any(|b| b.len() != n) {
+            *d = vec![vec![AffineDerivative::ZERO; n]; self.body_count];
+        }
+    }
+
+    /// The pose-partial columns of joint `j`'s child (before couplers), by the product rule
+    /// from its parent's (`parent_pose` = the parent's global pose) and the joint's own
+    /// ∂X_FM/∂q_k (`rotations` and `local` of the joint at `q`).
+    fn joint_columns(
+        &self,
+        j: usize,
+        q: &[f64],
+        rotations: &[DMat3; 3],
+        local: &DAffine3,
+        parent_pose: &DAffine3,
+        d: &mut [Vec<AffineDerivative>],
+    ) {
+        let joint = &self.joints[j];
+        let right = self.child_offset_inverse[j];
+        let left = joint.parent_offset;
+        let (parent, child) = if joint.parent < joint.child {
+            let (a, b) = d.split_at_mut(joint.child);
+            (&a[joint.parent], &mut b[0])
+        } else {
+            let (a, b) = d.split_at_mut(joint.parent);
+            (&b[0], &mut a[joint.child])
+        };
+        for &(k, column) in &self.columns[j] {
+            if column == Column::Coupled {
+                // Only a coupler's chain rule writes this column.
+                child[k] = AffineDerivative::ZERO;
+                continue;
+            }
+            let dlocal = if column == Column::Own {
+                let dfm = joint.transform.partial_with(rotations, q, k);
+                AffineDerivative {
+                    matrix: left.matrix3 * dfm.matrix * right.matrix3,
+                    translation: left.matrix3 * (dfm.matrix * right.translation + dfm.translation),
+                }
+            } else {
+                AffineDerivative::ZERO
+            };
+            child[k] = AffineDerivative::product(parent_pose, &parent[k], local, &dlocal);
+        }
+    }
+
+    /// Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep, for the bodies whose column of
+    /// the dependent can be non-zero.
+    fn chain_couplers(&self, q: &[f64], d: &mut [Vec<AffineDerivative>]) {
+        let n = self.coordinate_count;
         for c in &self.couplers {
             let slope = c.function.value_and_slope(q[c.independent]).1;
-            for body in d.iter_mut() {
+            for (b, body) in d.iter_mut().enumerate() {
+                if !self.depends[b * n + c.dependent] {
+                    continue;
+                }
                 let dep = body[c.dependent];
                 let ind = &mut body[c.independent];
                 ind.matrix += dep.matrix * slope;
                 ind.translation += dep.translation * slope;
             }
         }
-        d
     }
-}
 
-/// X_parent,child = X_parent,F · X_FM(q) · X_child,M⁻¹.
-fn joint_local(joint: &TreeJoint, q: &[f64]) -> DAffine3 {
-    joint.parent_offset * joint.transform.pose(q) * joint.child_offset.inverse()
+    /// X_parent,child = X_parent,F · X_FM(q) · X_child,M⁻¹ of joint `j` (topological order).
+    fn joint_local(&self, j: usize, q: &[f64]) -> DAffine3 {
+        self.joint_local_with(j, &self.joints[j].transform.rotations(q), q)
+    }
+
+    /// [`KinematicTree::joint_local`] given the joint's rotation factors at `q`.
+    fn joint_local_with(&self, j: usize, rotations: &[DMat3; 3], q: &[f64]) -> DAffine3 {
+        let joint = &self.joints[j];
+        joint.parent_offset * joint.transform.pose_with(rotations, q) * self.child_offset_inverse[j]
+    }
 }
 
 #[cfg(test)]
@@ -301,15 +471,18 @@ mod tests {
 
     #[test]
     fn offsets_and_couplers_give_total_derivatives() {
-        let mut tree = two_link();
-        tree.couplers.push(CoordinateCoupler {
+        let two = two_link();
+        let joints = two.joints().map(|(_, j)| j.clone()).collect();
+        let coupler = CoordinateCoupler {
             dependent: 1,
             independent: 0,
             function: CoordinateFunction::Linear {
                 slope: -0.5,
                 intercept: 0.1,
             },
-        });
+        };
+        let tree = KinematicTree::new(3, 2, joints, vec![coupler]).unwrap();
+        assert_eq!(tree.body_dependence(2), &[0, 1]);
         let mut q = [0.3, 0.0];
         tree.apply_couplers(&mut q);
         assert!((q[1] - (0.1 - 0.15)).abs() < 1e-15);

@@ -145,9 +145,13 @@ impl SpatialTransform {
 
     /// Pose X_FM of the child (mobilised) frame M in the parent frame F.
     pub fn pose(&self, q: &[f64]) -> DAffine3 {
-        let r = self.rotations.iter().fold(DMat3::IDENTITY, |acc, a| {
-            acc * rotation_about(a.axis, a.value(q))
-        });
+        self.pose_with(&self.rotations(q), q)
+    }
+
+    /// [`SpatialTransform::pose`] given the rotation factors of [`SpatialTransform::rotations`]
+    /// at the same `q`.
+    pub fn pose_with(&self, rotations: &[DMat3; 3], q: &[f64]) -> DAffine3 {
+        let r = rotations.iter().fold(DMat3::IDENTITY, |acc, m| acc * *m);
         let p = self
             .translations
             .iter()
@@ -158,13 +162,22 @@ impl SpatialTransform {
         }
     }
 
+    /// The three rotation factors R(s_i, a_i) at `q` (the rotation of [`SpatialTransform::pose`]
+    /// is their product).
+    pub fn rotations(&self, q: &[f64]) -> [DMat3; 3] {
+        self.rotations
+            .each_ref()
+            .map(|a| rotation_about(a.axis, a.value(q)))
+    }
+
     /// ∂X_FM/∂q_k (analytic: dR(s,a)/ds = `[a]×`·R(s,a), chained through the three rotations).
     pub fn partial(&self, q: &[f64], k: usize) -> AffineDerivative {
-        let rot: Vec<DMat3> = self
-            .rotations
-            .iter()
-            .map(|a| rotation_about(a.axis, a.value(q)))
-            .collect();
+        self.partial_with(&self.rotations(q), q, k)
+    }
+
+    /// [`SpatialTransform::partial`] given the rotation factors `rot` of
+    /// [`SpatialTransform::rotations`] at the same `q` (computed once for all coordinates).
+    pub fn partial_with(&self, rot: &[DMat3; 3], q: &[f64], k: usize) -> AffineDerivative {
         let mut dr = DMat3::ZERO;
         for (i, a) in self.rotations.iter().enumerate() {
             let ds = a.partial(q, k);

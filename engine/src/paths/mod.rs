@@ -3,6 +3,7 @@
 
 pub(crate) mod continuity;
 pub(crate) mod ellipsoid_closest_point;
+pub(crate) mod evaluator;
 pub(crate) mod excursion;
 pub(crate) mod moment_arm_table;
 pub(crate) mod path;
@@ -17,6 +18,7 @@ pub(crate) mod wrap_torus;
 
 pub use continuity::*;
 pub use ellipsoid_closest_point::*;
+pub use evaluator::*;
 pub use excursion::*;
 pub use moment_arm_table::*;
 pub use path::*;

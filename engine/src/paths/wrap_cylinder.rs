@@ -78,6 +78,7 @@ fn angle_between(a: DVec3, b: DVec3) -> f64 {
 }
 
 /// The spiral of OpenSim's `_make_spiral_path` between r1 and r2.
+#[derive(Clone, Copy)]
 struct Spiral {
     r1a: DVec3,
     axial: DVec3,
@@ -110,6 +111,19 @@ impl Spiral {
         }
     }
 
+    /// The same spiral between tangent points at heights `z1`, `z2` (the same plane positions):
+    /// only the axial rise changes. Bit for bit [`Spiral::new`] of points whose x and y are those
+    /// this spiral was built from.
+    fn at_heights(&self, z1: f64, z2: f64) -> Spiral {
+        let r1a = DVec3::new(0.0, 0.0, z1);
+        let r2a = DVec3::new(0.0, 0.0, z2);
+        Spiral {
+            r1a,
+            axial: r2a - r1a,
+            ..*self
+        }
+    }
+
     /// Helix length sqrt((Rθ)² + Δz²), m.
     fn length(&self) -> f64 {
         (self.radius * self.theta).hypot(self.axial.length())
@@ -127,13 +141,19 @@ impl Spiral {
 /// axis-parallel line through r, and return true. When those lines are parallel OpenSim's
 /// `IntersectLines` leaves its output unset; r is then not moved, but the call still counts as
 /// an adjustment (OpenSim sets its flag regardless).
+///
+/// The angles are only computed when the cosines are close: |acos a − acos b| ≥ |a − b| (the
+/// slope of acos is at least 1 in magnitude), so cosines further apart than the threshold plus
+/// a margin far above acos's rounding (1e-9 rad) always mean an adjustment, as the angles would
+/// say.
 fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
     let dn = DVec3::Z;
     let pr = (*r - pt).normalize_or_zero();
     let rw = (w - *r).normalize_or_zero();
-    let alpha = pr.dot(dn).clamp(-1.0, 1.0).acos();
-    let omega = rw.dot(dn).clamp(-1.0, 1.0).acos();
-    if (alpha - omega).abs() <= TANGENCY_THRESHOLD {
+    let (a, b) = (pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0));
+    // NaN cosines are not "far apart": they go to the angle test, as before.
+    let far_apart = (a - b).abs() > TANGENCY_THRESHOLD + 1e-9;
+    if !far_apart && (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD {
         return false;
     }
     let p_a = DVec3::new(r.x, r.y, pt.z);
@@ -162,10 +182,21 @@ fn refine_tangent_heights(
     radius: f64,
     long_wrap: bool,
 ) -> (DVec3, DVec3) {
+    // The adjustments move r1 and r2 along the axis only (their x and y keep their bits), so
+    // the spiral's plane geometry (two normalisations, an acos) is rebuilt only if they change.
+    let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
+    let mut built = plane(r1, r2);
+    let mut sp = Spiral::new(r1, r2, radius, long_wrap);
     for _ in 0..MAX_TANGENCY_ITERATIONS {
-        let sp = Spiral::new(r1, r2, radius, long_wrap);
-        let n = (sp.length() / 0.002) as usize;
-        if n < 2 || !sp.length().is_finite() {
+        if plane(r1, r2) == built {
+            sp = sp.at_heights(r1.z, r2.z);
+        } else {
+            built = plane(r1, r2);
+            sp = Spiral::new(r1, r2, radius, long_wrap);
+        }
+        let length = sp.length();
+        let n = (length / 0.002) as usize;
+        if n < 2 || !length.is_finite() {
             break;
         }
         let t = 1.0 / n as f64;
@@ -226,6 +257,19 @@ pub fn wrap_cylinder_opensim(
     refine_tangency: bool,
 ) -> WrapResult {
     let _ = previous;
+    cylinder_opensim(p1, p2, cyl, side, refine_tangency, true)
+}
+
+/// [`wrap_cylinder_opensim`], with the helix display points only when `display_points` (else
+/// `surface_points` is empty; every other field is the same).
+fn cylinder_opensim(
+    p1: DVec3,
+    p2: DVec3,
+    cyl: &WrapCylinder,
+    side: WrapSide,
+    refine_tangency: bool,
+    display_points: bool,
+) -> WrapResult {
     if !all_finite(&[p1, p2]) || check_cylinder(cyl).is_err() {
         return WrapResult::straight(WrapStatus::NoWrap);
     }
@@ -404,7 +448,11 @@ pub fn wrap_cylinder_opensim(
         r1,
         r2,
         wrap_length,
-        surface_points: spiral_points(&spiral, wrap_length),
+        surface_points: if display_points {
+            spiral_points(&spiral, wrap_length)
+        } else {
+            Vec::new()
+        },
     }
 }
 
@@ -488,7 +536,14 @@ impl WrapSurface for WrapCylinder {
 
     /// OpenSim refines the tangency only for paths with more than one wrap.
     fn wrap_opensim(&self, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {
-        wrap_cylinder_opensim(p1, p2, self, context.side, context.previous, context.multi)
+        cylinder_opensim(
+            p1,
+            p2,
+            self,
+            context.side,
+            context.multi,
+            context.display_points,
+        )
     }
 
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
