@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod ecs;
+pub mod finite;
 pub mod geometry;
 pub mod kinematics;
 pub mod loads;

@@ -28,13 +28,13 @@ pub struct ContinuityArgs {
     #[arg(long, value_delimiter = ',')]
     pub coordinates: Vec<String>,
     /// Sweep step of rotational coordinates, degrees.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = 0.5)]
     pub step_deg: f64,
     /// Sweep step of translational coordinates, m.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = 1e-3)]
     pub step_m: f64,
     /// Report jumps in length or moment arm above this, m.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = 1e-3)]
     pub threshold_m: f64,
     /// Output folder (default: out/<model>/continuity).
     #[arg(long)]

@@ -49,7 +49,7 @@ pub struct FitArgs {
     #[arg(long, requires = "max_angle", allow_hyphen_values = true)]
     pub normal: Option<String>,
     /// Half-angle of the normal cone, degrees (with --normal).
-    #[arg(long, requires = "normal")]
+    #[arg(value_parser = super::finite_f64, long, requires = "normal")]
     pub max_angle: Option<f64>,
     /// Sphere only: refine the algebraic fit (Bishop et al.'s MATLAB result, the default) by a
     /// geometric Levenberg–Marquardt fit of Σ(|p − c| − r)².

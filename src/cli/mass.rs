@@ -26,7 +26,7 @@ pub struct MassArgs {
     pub input: PathBuf,
     /// Uniform density of the mesh's solid, kg/m³ (default 1000). Scenes declare densities per
     /// tissue instead.
-    #[arg(long, value_name = "KG_M3", allow_negative_numbers = true)]
+    #[arg(value_parser = super::finite_f64, long, value_name = "KG_M3", allow_negative_numbers = true)]
     pub density: Option<f64>,
     /// Length unit of the mesh's coordinates: mm, cm or m (default m).
     #[arg(long, default_value = "m")]

@@ -111,6 +111,19 @@ pub enum Command {
     Sweep(Box<sweep::SweepArgs>),
 }
 
+/// Parses a number given on the command line (a clap `value_parser` of every `f64` option):
+/// the decimal text of a finite `f64`; `NaN` and infinities are refused, so that no option can
+/// send a non-finite number into a computation. The error is shown by clap after the option.
+pub fn finite_f64(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!(
+            "'{text}' is not a finite number; give a decimal number"
+        )),
+        Err(_) => Err(format!("'{text}' is not a number")),
+    }
+}
+
 /// Runs one parsed command.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {

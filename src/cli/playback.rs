@@ -55,13 +55,13 @@ pub struct PlaybackArgs {
     #[arg(long, value_delimiter = ',')]
     pub feet: Vec<String>,
     /// Ground height, m (default: see the command's documentation).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(value_parser = super::finite_f64, long, allow_hyphen_values = true)]
     pub ground_height: Option<f64>,
     /// Stiffness of the spring tying each foot to its prescribed pose, N/m.
-    #[arg(long, default_value_t = PlaybackOptions::default().foot_stiffness)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = PlaybackOptions::default().foot_stiffness)]
     pub foot_stiffness: f64,
     /// Largest time step, s.
-    #[arg(long, default_value_t = PlaybackOptions::default().dt)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = PlaybackOptions::default().dt)]
     pub dt: f64,
 }
 

@@ -77,7 +77,7 @@ pub struct RomArgs {
     #[arg(long)]
     pub joint: String,
     /// Grid step on all three axes, degrees.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(value_parser = super::finite_f64, long, default_value_t = 5.0)]
     pub step: f64,
     /// The CSV to write (default: out/<scene>/rom_<joint>.csv).
     #[arg(long)]
@@ -87,7 +87,7 @@ pub struct RomArgs {
     /// in bone models without cartilage (e.g. 0.03 for the ostrich hip, whose femoral head of
     /// radius ≈ 0.018 m meets acetabular bone 0.016 m from the centre). Not given: keep all
     /// (and, with no --articular or --translations either, the default articulation applies).
-    #[arg(long, value_name = "METRES")]
+    #[arg(value_parser = super::finite_f64, long, value_name = "METRES")]
     pub ignore_within: Option<f64>,
     /// Also require the joint to stay articulated (Demuth et al.'s rule: the mean distance of the
     /// child's articular vertices to the parent bone stays ≤ 1.07 × its neutral value); the
@@ -95,21 +95,21 @@ pub struct RomArgs {
     /// the neutral pose (e.g. 0.01); distances are measured to the whole parent bone, including
     /// the triangles that --ignore-within leaves out of the collision test. Default: no
     /// articulation criterion.
-    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
+    #[arg(value_parser = super::finite_f64, long, value_name = "METRES", allow_negative_numbers = true)]
     pub articular: Option<f64>,
     /// With --articular: keep only the child's articular vertices within this distance (m) of the
     /// joint centre, so that non-articular parts that happen to lie near the parent bone in the
     /// neutral pose are not counted (the ostrich femur's trochanteric crest lies 40–80 mm from
     /// the hip centre within 10 mm of the pelvis; e.g. 0.03 keeps the femoral head). Default: no
     /// limit.
-    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
+    #[arg(value_parser = super::finite_f64, long, value_name = "METRES", allow_negative_numbers = true)]
     pub articular_radius: Option<f64>,
     /// With --articular: Demuth et al.'s target spacing d_t (m; they take half the radius of a
     /// sphere fitted to the parent's articular surface): the joint counts as articulated while the
     /// mean articular distance is ≤ 1.07 × d_t, and --translations aims at d_t. Default: d_t =
     /// the neutral spacing of the model, which for a bone-only model with a thin neutral gap
     /// leaves a tolerance of a fraction of a millimetre.
-    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
+    #[arg(value_parser = super::finite_f64, long, value_name = "METRES", allow_negative_numbers = true)]
     pub articular_target: Option<f64>,
     /// Optimise the joint translation of every pose (Demuth et al. 2025): the child bone may
     /// shift inside a box of ±--translation-box metres to minimise the articular proximity and
@@ -119,7 +119,7 @@ pub struct RomArgs {
     #[arg(long)]
     pub translations: bool,
     /// Half-width of the translation box of --translations, metres per axis.
-    #[arg(
+    #[arg(value_parser = super::finite_f64, 
         long,
         default_value_t = 0.003,
         value_name = "METRES",

@@ -141,8 +141,7 @@ fn parse_grid(
             .ok_or_else(|| unknown_param(name, declared))?;
         let parts: Vec<&str> = spec.split(':').collect();
         let num = |s: &str| {
-            s.parse::<f64>()
-                .map_err(|_| CliError::user(format!("--grid {e}: '{s}' is not a number")))
+            super::finite_f64(s).map_err(|why| CliError::user(format!("--grid {e}: {why}")))
         };
         let n = match parts.as_slice() {
             [n] => n,

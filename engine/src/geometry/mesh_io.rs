@@ -163,6 +163,39 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat, name: &Path) -> Result<TriMe
     })
 }
 
+/// The 1-based number of the last line of `bytes` when that line is not terminated by a line
+/// break and holds something other than whitespace, i.e. when a line-oriented text file (OBJ,
+/// ASCII PLY, motions) ends in the middle of a line, the usual sign of a truncated copy or
+/// download. `None` when the file ends with `\n`, with whitespace only after the last one, or with
+/// a comment line beginning with `comment` (a comment holds no data, and some exporters end the
+/// file with one, e.g. OBJ's `# End of File`).
+///
+/// Line-oriented formats have no end marker, so a record cut inside a number (`v 1 2 3.25` cut to
+/// `v 1 2 3.2`) would otherwise be read as a smaller, valid value.
+pub fn unterminated_last_line(bytes: &[u8], comment: Option<u8>) -> Option<usize> {
+    let last_break = bytes.iter().rposition(|&b| b == b'\n');
+    let tail = &bytes[last_break.map_or(0, |p| p + 1)..];
+    let Some(first) = tail.iter().position(|b| !b.is_ascii_whitespace()) else {
+        return None;
+    };
+    if comment == Some(tail[first]) {
+        return None;
+    }
+    Some(1 + bytes.iter().filter(|&&b| b == b'\n').count())
+}
+
+/// The error for a text file of `format` whose last line (`line`, 1-based) has no line break.
+pub(crate) fn truncated_line_error(format: &str, line: usize) -> FormatError {
+    FormatError::line(
+        line,
+        format!(
+            "the {format} file ends in the middle of line {line} (no line break after it): it looks \
+             truncated, so its last record may be cut short; copy or export the file again, or end \
+             the line with a line break if it is complete"
+        ),
+    )
+}
+
 /// Parses one decimal number token (f64), for the text readers.
 pub(crate) fn parse_f64(token: &str, line: usize, what: &str) -> Result<f64, FormatError> {
     let v: f64 = token.parse().map_err(|_| {

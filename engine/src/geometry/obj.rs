@@ -5,12 +5,16 @@
 use glam::DVec3;
 
 use super::mesh::TriMesh;
-use super::mesh_io::{FormatError, parse_f64};
+use super::mesh_io::{FormatError, parse_f64, truncated_line_error, unterminated_last_line};
 
 /// Parses OBJ text. Faces after a `g NAME` or `o NAME` line belong to group NAME (a later `g`
 /// with the same name appends to it); faces before any group belong to no group. Errors give the
-/// 1-based line.
+/// 1-based line. A file whose last line has no line break is refused as truncated (OBJ has no
+/// end marker, so a line cut inside a number would otherwise be read as a different value).
 pub fn parse_obj(bytes: &[u8]) -> Result<TriMesh, FormatError> {
+    if let Some(line) = unterminated_last_line(bytes, Some(b'#')) {
+        return Err(truncated_line_error("OBJ", line));
+    }
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let line = 1 + bytes[..e.valid_up_to()]
             .iter()

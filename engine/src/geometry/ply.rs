@@ -6,7 +6,7 @@
 use glam::DVec3;
 
 use super::mesh::TriMesh;
-use super::mesh_io::FormatError;
+use super::mesh_io::{FormatError, truncated_line_error, unterminated_last_line};
 use super::scalar::ScalarType as Ty;
 
 /// A PLY property type by its PLY name (`char`/`int8`, `uchar`/`uint8`, … `double`/`float64`).
@@ -205,6 +205,9 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriMesh, FormatError> {
         Encoding::Ascii => {
             let text = std::str::from_utf8(body)
                 .map_err(|_| FormatError::line(header_lines + 1, "ASCII PLY body is not text"))?;
+            if let Some(n) = unterminated_last_line(body, None) {
+                return Err(truncated_line_error("ASCII PLY", header_lines + n));
+            }
             let mut tokens = Vec::new();
             for (i, l) in text.lines().enumerate() {
                 for tok in l.split_whitespace() {
@@ -339,6 +342,9 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriMesh, FormatError> {
                     }
                 }
             }
+            // An element without properties occupies no bytes: skipping its `count` (which a
+            // corrupt header may make astronomically large) must not loop over it.
+            _ if el.props.is_empty() => {}
             _ => {
                 for _ in 0..el.count {
                     for p in &el.props {

@@ -45,6 +45,14 @@ pub enum SelectionError {
         /// The index.
         index: u32,
     },
+    /// The file ends in the middle of a line (a cut index would read as another vertex).
+    #[error(
+        "index file line {line}: the file ends in the middle of this line (no line break after it): it looks truncated; copy it again, or end the line with a line break if it is complete"
+    )]
+    Truncated {
+        /// 1-based line.
+        line: usize,
+    },
     /// No group of that name.
     #[error("mesh has no group or label '{name}'; available: {available:?}")]
     NoSuchGroup {
@@ -63,8 +71,12 @@ pub enum SelectionError {
 
 /// Parses a vertex-index file: one 0-based index per line; blank lines and everything after `#`
 /// are ignored. Every index must exist in a mesh of `n_vertices` vertices and appear once.
-/// Returns indices in file order.
+/// Returns indices in file order. A last line without a line break (other than a comment) is
+/// refused as truncated.
 pub fn parse_index_file(text: &str, n_vertices: usize) -> Result<Vec<u32>, SelectionError> {
+    if let Some(line) = super::mesh_io::unterminated_last_line(text.as_bytes(), Some(b'#')) {
+        return Err(SelectionError::Truncated { line });
+    }
     let mut out = Vec::new();
     let mut seen: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
     for (i, raw) in text.lines().enumerate() {
@@ -274,11 +286,11 @@ mod tests {
             })
         );
         assert!(matches!(
-            parse_index_file("25", 25),
+            parse_index_file("25\n", 25),
             Err(SelectionError::OutOfRange { line: 1, .. })
         ));
         assert!(matches!(
-            parse_index_file("-1", 25),
+            parse_index_file("-1\n", 25),
             Err(SelectionError::BadIndex { .. })
         ));
         assert_eq!(
@@ -293,6 +305,12 @@ mod tests {
             parse_index_file("# nothing\n", 25),
             Err(SelectionError::Empty)
         );
+        // "3\n12\n" cut to "3\n1" would select vertex 1: a last line without a break is refused.
+        assert_eq!(
+            parse_index_file("3\n1", 25),
+            Err(SelectionError::Truncated { line: 2 })
+        );
+        assert_eq!(parse_index_file("3\n# end", 25), Ok(vec![3]));
         let pts = selected_points(&grid(), &ids).unwrap();
         assert_eq!(pts[1], DVec3::new(2.0, 1.0, 0.0));
         assert!(selected_points(&grid(), &[99]).is_err());

@@ -10,6 +10,7 @@
 
 use std::path::Path;
 
+use paleomech_engine::geometry::mesh_io::unterminated_last_line;
 use paleomech_engine::model::{CoordinateKind, Model};
 
 /// A motion: sample times (s) and, per sample, the values of `coordinates` (rad or m).
@@ -118,6 +119,59 @@ fn storage_header(lines: &[&str]) -> Option<(usize, bool)> {
     Some((end, in_degrees))
 }
 
+/// The `nRows=N` of a storage header (the lines before `endheader`): `Ok(None)` when absent, an
+/// error naming the line when it is not a count.
+fn declared_rows(
+    header: &[&str],
+    err: &dyn Fn(usize, String) -> MotionError,
+) -> Result<Option<usize>, MotionError> {
+    for (i, l) in header.iter().enumerate() {
+        if let Some(v) = l.trim().strip_prefix("nRows=") {
+            return v
+                .trim()
+                .parse()
+                .map(Some)
+                .map_err(|_| err(i + 1, format!("nRows='{}' is not a row count", v.trim())));
+        }
+    }
+    Ok(None)
+}
+
+/// Refuses a table that looks truncated. With a declared `nRows` (OpenSim storage), the number of
+/// data rows read must equal it (OpenSim's own files often end without a final line break, so
+/// the count is the test); without one (CSV, or a storage without `nRows`), the text must not end
+/// in the middle of a line, since a last row cut inside its last number would read as a
+/// different value. `lines` are the lines of `text`; `header` the lines before `endheader`.
+fn check_complete(
+    text: &str,
+    lines: &[&str],
+    header: &[&str],
+    rows: usize,
+    err: &dyn Fn(usize, String) -> MotionError,
+) -> Result<(), MotionError> {
+    match declared_rows(header, err)? {
+        Some(n) if n != rows => Err(err(
+            lines.len().max(1),
+            format!(
+                "the header declares nRows={n} but the table has {rows} rows: the file looks \
+                 truncated (copy or export it again), or correct nRows if the table is complete"
+            ),
+        )),
+        Some(_) => Ok(()),
+        None => match unterminated_last_line(text.as_bytes(), None) {
+            Some(line) => Err(err(
+                line,
+                format!(
+                    "the motion ends in the middle of line {line} (no line break after it): it \
+                     looks truncated, so its last row may be cut short; copy or export it again, \
+                     or end the line with a line break if it is complete"
+                ),
+            )),
+            None => Ok(()),
+        },
+    }
+}
+
 /// Reads motion text; `file` names it in messages.
 pub fn read_motion_str(text: &str, file: &str, model: &Model) -> Result<Motion, MotionError> {
     let fmt_err = |line: usize, message: String| MotionError::Format {
@@ -126,8 +180,10 @@ pub fn read_motion_str(text: &str, file: &str, model: &Model) -> Result<Motion, 
         message,
     };
     let lines: Vec<&str> = text.lines().collect();
+    let mut storage_end = 0; // lines before `endheader` (none for CSV)
     let (in_degrees, header_line, sep): (bool, usize, Option<char>) = match storage_header(&lines) {
         Some((e, deg)) => {
+            storage_end = e;
             let h = (e + 1..lines.len())
                 .find(|&i| !lines[i].trim().is_empty())
                 .ok_or_else(|| fmt_err(e + 1, "no column header after endheader".into()))?;
@@ -237,6 +293,7 @@ pub fn read_motion_str(text: &str, file: &str, model: &Model) -> Result<Motion, 
         }
         values.push(row);
     }
+    check_complete(text, &lines, &lines[..storage_end], values.len(), &fmt_err)?;
     Ok(Motion {
         time,
         coordinates: cols
@@ -408,6 +465,16 @@ pub fn read_storage_str(text: &str, file: &str) -> Result<StorageTable, MotionEr
                     ),
                 )
             })?;
+            if !v.is_finite() {
+                return Err(fmt_err(
+                    i + 1,
+                    format!(
+                        "'{}' in column '{}' is not a finite number",
+                        f.trim(),
+                        header.get(j).map_or("?", String::as_str)
+                    ),
+                ));
+            }
             values.push(v);
         }
         if values.len() != header.len() {
@@ -423,6 +490,7 @@ pub fn read_storage_str(text: &str, file: &str) -> Result<StorageTable, MotionEr
         time.push(values[0]);
         rows.push(values[1..].to_vec());
     }
+    check_complete(text, &lines, &lines[..end], rows.len(), &fmt_err)?;
     Ok(StorageTable {
         in_degrees,
         columns: header[1..].to_vec(),

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Runs every fuzz target (or the ones named) for SECONDS each (default 60) on its corpus:
+#
+#   fuzz/run.sh [SECONDS] [TARGET...]
+#
+# Needs the nightly toolchain (`rustup toolchain install nightly`); installs cargo-fuzz from
+# crates.io when it is missing. The corpus of a target, fuzz/corpus/TARGET (not in git), starts
+# from the stored seeds (fuzz/seeds/TARGET) and the repository's real files of that format, and
+# keeps what the runs add. Each input is limited to 10 s and 2 GiB (a hang or an unbounded
+# allocation is a failure); crashing inputs go to fuzz/artifacts/TARGET/. The figures of each
+# run (executions, time, coverage edges) are printed at the end and written to
+# fuzz/logs/summary.tsv; the script fails when a target found a crash, a hang or a leak.
+#
+# Environment: FUZZ_TARGET_DIR (build folder, default ~/.cache/paleomech-fuzz-target),
+# FUZZ_JOBS (parallel processes per target, default 1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_PER_TARGET="${1:-60}"
+shift || true
+ALL=(obj stl ply vtp index_file motion osim scene)
+[ "$#" -gt 0 ] && TARGETS=("$@") || TARGETS=("${ALL[@]}")
+export CARGO_TARGET_DIR="${FUZZ_TARGET_DIR:-$HOME/.cache/paleomech-fuzz-target}"
+JOBS="${FUZZ_JOBS:-1}"
+
+if ! cargo +nightly fuzz --version > /dev/null 2>&1; then
+    cargo +nightly install cargo-fuzz --locked
+fi
+
+# Seeds: the stored ones plus the repository's files of each format (meshes up to 300 kB, so
+# that an execution stays fast; -max_len below cuts larger ones).
+seed() { # seed TARGET FILE...
+    mkdir -p "fuzz/corpus/$1"
+    local t="$1"
+    shift
+    for f in "$@"; do
+        [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 300000 ] && cp "$f" "fuzz/corpus/$t/$(echo "$f" | tr / _)"
+    done
+    return 0
+}
+for t in "${ALL[@]}"; do
+    mkdir -p "fuzz/corpus/$t"
+    [ -d "fuzz/seeds/$t" ] && cp fuzz/seeds/"$t"/* "fuzz/corpus/$t/"
+done
+seed obj $(git ls-files '*.obj')
+seed vtp $(git ls-files '*.vtp')
+seed osim $(git ls-files '*.osim')
+seed motion $(git ls-files '*.mot' '*.sto')
+seed scene $(git ls-files '*.rhai')
+# Index files: the repository's are plain text; the target reads a vertex count first.
+for f in $(git ls-files '*.idx' '*.txt' | grep -i -e index -e select || true); do
+    { printf '\xff\xff'; cat "$f"; } > "fuzz/corpus/index_file/$(echo "$f" | tr / _)"
+done
+
+build_start=$(date +%s)
+cargo +nightly fuzz build -O
+echo "fuzz targets built in $(( $(date +%s) - build_start )) s"
+
+mkdir -p fuzz/logs
+printf 'target\tseconds\texecutions\texec_per_s\tedges\tfeatures\tcorpus\tresult\n' > fuzz/logs/summary.tsv
+failed=0
+for t in "${TARGETS[@]}"; do
+    dict=()
+    case "$t" in
+        osim) dict=(-dict=fuzz/dict/osim.dict) ;;
+        scene) dict=(-dict=fuzz/dict/rhai.dict) ;;
+    esac
+    mkdir -p "fuzz/artifacts/$t"
+    log="fuzz/logs/$t.log"
+    start=$(date +%s)
+    result=ok
+    if ! cargo +nightly fuzz run -O "$t" "fuzz/corpus/$t" -- \
+        -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
+        -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 -jobs="$JOBS" \
+        -workers="$JOBS" -artifact_prefix="fuzz/artifacts/$t/" "${dict[@]}" > "$log" 2>&1; then
+        result=FAILED
+        failed=1
+    fi
+    [ "$JOBS" -gt 1 ] && cat fuzz-*.log >> "$log" 2> /dev/null && rm -f fuzz-*.log
+    elapsed=$(( $(date +%s) - start ))
+    execs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
+    last=$(grep -h -E '^#[0-9]+' "$log" | tail -n 1)
+    edges=$(echo "$last" | grep -o 'cov: [0-9]*' | awk '{print $2}')
+    feats=$(echo "$last" | grep -o 'ft: [0-9]*' | awk '{print $2}')
+    corpus=$(echo "$last" | grep -o 'corp: [0-9]*' | awk '{print $2}')
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$elapsed" "$execs" \
+        "$(( execs / (elapsed > 0 ? elapsed : 1) ))" "${edges:-?}" "${feats:-?}" "${corpus:-?}" \
+        "$result" >> fuzz/logs/summary.tsv
+    if [ "$result" != ok ]; then
+        grep -h -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written' "$log" | head -n 8 >&2
+    fi
+done
+column -t -s $'\t' fuzz/logs/summary.tsv
+exit "$failed"
