@@ -12,7 +12,8 @@
 # fuzz/logs/summary.tsv; the script fails when a target found a crash, a hang or a leak.
 #
 # Environment: FUZZ_TARGET_DIR (build folder, default ~/.cache/paleomech-fuzz-target),
-# FUZZ_JOBS (parallel processes per target, default 1).
+# FUZZ_JOBS (libFuzzer -fork processes per target, default 1: no fork mode), FUZZ_LOG_DIR (where
+# the logs and summary.tsv go, default fuzz/logs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
@@ -55,39 +56,45 @@ build_start=$(date +%s)
 cargo +nightly fuzz build -O
 echo "fuzz targets built in $(( $(date +%s) - build_start )) s"
 
-mkdir -p fuzz/logs
-printf 'target\tseconds\texecutions\texec_per_s\tedges\tfeatures\tcorpus\tresult\n' > fuzz/logs/summary.tsv
+LOGS="${FUZZ_LOG_DIR:-fuzz/logs}"
+mkdir -p "$LOGS"
+printf 'target\tseconds\texecutions\texec_per_s\tedges\tfeatures\tcorpus\tresult\n' > "$LOGS/summary.tsv"
 failed=0
 for t in "${TARGETS[@]}"; do
     dict=()
+    parallel=()
+    [ "$JOBS" -gt 1 ] && parallel=(-fork="$JOBS")
+    max_len=65536
     case "$t" in
-        osim) dict=(-dict=fuzz/dict/osim.dict) ;;
+        osim) dict=(-dict=fuzz/dict/osim.dict) max_len=131072 ;;
         scene) dict=(-dict=fuzz/dict/rhai.dict) ;;
     esac
     mkdir -p "fuzz/artifacts/$t"
-    log="fuzz/logs/$t.log"
+    log="$LOGS/$t.log"
     start=$(date +%s)
     result=ok
     if ! cargo +nightly fuzz run -O "$t" "fuzz/corpus/$t" -- \
         -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
-        -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 -jobs="$JOBS" \
-        -workers="$JOBS" -artifact_prefix="fuzz/artifacts/$t/" "${dict[@]}" > "$log" 2>&1; then
+        -malloc_limit_mb=2048 -max_len="$max_len" -print_final_stats=1 \
+        -artifact_prefix="fuzz/artifacts/$t/" "${dict[@]}" "${parallel[@]}" > "$log" 2>&1; then
         result=FAILED
         failed=1
     fi
-    [ "$JOBS" -gt 1 ] && cat fuzz-*.log >> "$log" 2> /dev/null && rm -f fuzz-*.log
     elapsed=$(( $(date +%s) - start ))
-    execs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
     last=$(grep -h -E '^#[0-9]+' "$log" | tail -n 1)
+    execs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
+    # Fork mode prints no final stats: the last status line counts the executions.
+    [ "$execs" = 0 ] && execs=$(echo "$last" | grep -o -E '^#[0-9]+' | tr -d '#')
+    execs="${execs:-0}"
     edges=$(echo "$last" | grep -o 'cov: [0-9]*' | awk '{print $2}')
     feats=$(echo "$last" | grep -o 'ft: [0-9]*' | awk '{print $2}')
     corpus=$(echo "$last" | grep -o 'corp: [0-9]*' | awk '{print $2}')
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$elapsed" "$execs" \
         "$(( execs / (elapsed > 0 ? elapsed : 1) ))" "${edges:-?}" "${feats:-?}" "${corpus:-?}" \
-        "$result" >> fuzz/logs/summary.tsv
+        "$result" >> "$LOGS/summary.tsv"
     if [ "$result" != ok ]; then
         grep -h -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written' "$log" | head -n 8 >&2
     fi
 done
-column -t -s $'\t' fuzz/logs/summary.tsv
+column -t -s $'\t' "$LOGS/summary.tsv"
 exit "$failed"

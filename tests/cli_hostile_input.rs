@@ -125,7 +125,11 @@ fn number_options_refuse_nan_and_infinities() {
             .find(|a| a.starts_with("--"))
             .expect("an option");
         for bad in ["NaN", "inf", "-inf", "1e999"] {
-            let args: Vec<String> = args.iter().map(|a| a.replace("{}", bad)).collect();
+            // `--option=value`, so that "-inf" is not taken for a flag
+            let mut args: Vec<String> = args.iter().map(|a| a.replace("{}", bad)).collect();
+            let value = args.pop().unwrap();
+            let opt = args.pop().unwrap();
+            args.push(format!("{opt}={value}"));
             let refs: Vec<&str> = args.iter().map(String::as_str).collect();
             let o = run(&refs);
             let err = String::from_utf8_lossy(&o.stderr);

@@ -6,7 +6,7 @@
 //! - A model, motion or scene that is accepted holds no NaN or infinity anywhere.
 
 use paleomech_engine::geometry::mesh::TriMesh;
-use paleomech_engine::geometry::mesh_io::{FormatError, Location};
+use paleomech_engine::geometry::mesh_io::FormatError;
 
 /// Number of lines of `data` as a text reader counts them (a last line without a break counts).
 pub fn line_count(data: &[u8]) -> usize {
@@ -25,15 +25,12 @@ pub fn check_mesh_result(data: &[u8], result: Result<TriMesh, FormatError>) {
 /// The error is located inside `data` and says something.
 pub fn check_location(data: &[u8], e: &FormatError) {
     assert!(!e.message.is_empty(), "error without a message at {}", e.location);
-    match e.location {
-        Location::Line(l) => assert!(
-            l >= 1 && l <= line_count(data),
-            "error at line {l} of a {}-line input: {e}",
-            line_count(data)
-        ),
-        Location::Byte(b) => assert!(b <= data.len(), "error at byte {b} of {}: {e}", data.len()),
-        Location::File => {}
-    }
+    assert!(
+        e.location.lies_within(data),
+        "error outside a {}-byte, {}-line input: {e}",
+        data.len(),
+        line_count(data)
+    );
 }
 
 /// Finite vertices, triangle indices below the vertex count, group entries below the triangle

@@ -119,7 +119,7 @@ pub struct RomArgs {
     #[arg(long)]
     pub translations: bool,
     /// Half-width of the translation box of --translations, metres per axis.
-    #[arg(value_parser = super::finite_f64, 
+    #[arg(value_parser = super::finite_f64,
         long,
         default_value_t = 0.003,
         value_name = "METRES",

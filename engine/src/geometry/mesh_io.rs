@@ -29,6 +29,19 @@ impl fmt::Display for Location {
     }
 }
 
+impl Location {
+    /// Whether this location exists in the file `data`: a line between 1 and the number of
+    /// lines (a last line without a line break counts), a byte offset not past the end, or the
+    /// whole file.
+    pub fn lies_within(&self, data: &[u8]) -> bool {
+        match *self {
+            Location::Line(l) => l >= 1 && l <= 1 + data.iter().filter(|&&b| b == b'\n').count(),
+            Location::Byte(b) => b <= data.len(),
+            Location::File => true,
+        }
+    }
+}
+
 /// A parse error inside one format reader, before the file name is attached.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{location}: {message}")]

@@ -108,22 +108,32 @@ impl Reader<'_> {
 
 const LABEL_NAMES: [&str; 4] = ["label", "face_label", "region", "group"];
 
+/// The `end_header` line: (byte where it starts = end of the header text, byte after its line
+/// break = start of the body, its 1-based line number), or `None` when no line is `end_header`.
+/// Only a whole line counts: the words "end_header" inside a comment do not end the header.
+fn find_end_header(bytes: &[u8]) -> Option<(usize, usize, usize)> {
+    let mut start = 0;
+    let mut line = 1;
+    while start < bytes.len() {
+        let end = bytes[start..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |p| start + p);
+        if bytes[start..end].trim_ascii() == b"end_header" {
+            return Some((start, (end + 1).min(bytes.len()), line));
+        }
+        start = end + 1;
+        line += 1;
+    }
+    None
+}
+
 /// Parses PLY bytes into a mesh. Errors give the header line or, in the body, the line (ASCII) or
 /// byte offset (binary).
 pub fn parse_ply(bytes: &[u8]) -> Result<TriMesh, FormatError> {
     // --- header ---
-    let marker = b"end_header";
-    let header_end = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
+    let (header_end, body_start, end_header_line) = find_end_header(bytes)
         .ok_or_else(|| FormatError::line(1, "PLY header has no 'end_header' line"))?;
-    let mut body_start = header_end + marker.len();
-    if bytes.get(body_start) == Some(&b'\r') {
-        body_start += 1;
-    }
-    if bytes.get(body_start) == Some(&b'\n') {
-        body_start += 1;
-    }
     let header = std::str::from_utf8(&bytes[..header_end])
         .map_err(|_| FormatError::line(1, "PLY header is not ASCII text"))?;
     let mut encoding = None;
@@ -200,23 +210,23 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriMesh, FormatError> {
     let encoding =
         encoding.ok_or_else(|| FormatError::line(2, "PLY header has no 'format' line"))?;
     let body = &bytes[body_start..];
-    let header_lines = header.lines().count() + 1;
     let mut reader = match encoding {
         Encoding::Ascii => {
-            let text = std::str::from_utf8(body)
-                .map_err(|_| FormatError::line(header_lines + 1, "ASCII PLY body is not text"))?;
+            let text = std::str::from_utf8(body).map_err(|_| {
+                FormatError::line(end_header_line + 1, "ASCII PLY body is not text")
+            })?;
             if let Some(n) = unterminated_last_line(body, None) {
-                return Err(truncated_line_error("ASCII PLY", header_lines + n));
+                return Err(truncated_line_error("ASCII PLY", end_header_line + n));
             }
             let mut tokens = Vec::new();
             for (i, l) in text.lines().enumerate() {
                 for tok in l.split_whitespace() {
-                    tokens.push((tok, header_lines + 1 + i));
+                    tokens.push((tok, end_header_line + 1 + i));
                 }
             }
             Reader::Ascii {
                 tokens: tokens.into_iter(),
-                last_line: header_lines,
+                last_line: end_header_line,
             }
         }
         Encoding::Little | Encoding::Big => Reader::Binary {

@@ -368,11 +368,16 @@ fn read_array(
                 .attribute("offset")
                 .and_then(|o| o.trim().parse().ok())
                 .ok_or_else(|| err("appended DataArray has no valid 'offset'".into()))?;
-            ctx.appended(offset).map_err(|m| {
-                FormatError::byte(
+            ctx.appended(offset).map_err(|m| match m {
+                // The offset points nowhere in the file: the fault is the declaration's.
+                BinaryError::Offset(_) => FormatError::line(
+                    line,
+                    format!("appended DataArray: {m}; check its 'offset' attribute"),
+                ),
+                _ => FormatError::byte(
                     ctx.appended_offset + offset,
                     format!("appended DataArray declared at line {line}: {m}"),
-                )
+                ),
             })?
         }
         other => return Err(err(format!("unknown DataArray format '{other}'"))),

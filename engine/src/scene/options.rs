@@ -27,16 +27,18 @@ impl<'a> Options<'a> {
         self.map.contains_key(key)
     }
 
-    /// A number (integer or float) or `default` when absent.
+    /// A finite number (integer or float) or `default` when absent; NaN and infinities (which a
+    /// script can compute, e.g. `0.0 / 0.0`) are refused.
     pub fn number_or(&self, key: &str, default: f64) -> Result<f64, String> {
         match self.map.get(key) {
             None => Ok(default),
-            Some(v) => number(v).ok_or_else(|| {
-                format!(
+            Some(v) => number(v).ok_or_else(|| match v.as_float() {
+                Ok(x) => format!("{}: option '{key}' is {x}, not a finite number", self.call),
+                Err(_) => format!(
                     "{}: option '{key}' must be a number, got {}",
                     self.call,
                     v.type_name()
-                )
+                ),
             }),
         }
     }
@@ -154,16 +156,17 @@ impl<'a> Options<'a> {
     }
 }
 
-/// A number from an integer or float value.
+/// A finite number from an integer or float value; `None` for other values and for NaN and
+/// infinities, so that no scene verb can take a non-finite number in.
 pub fn number(v: &Dynamic) -> Option<f64> {
     if let Ok(f) = v.as_float() {
-        Some(f)
+        f.is_finite().then_some(f)
     } else {
         v.as_int().ok().map(|i| i as f64)
     }
 }
 
-/// An array of numbers, optionally of a fixed length.
+/// An array of finite numbers, optionally of a fixed length (NaN and infinities are refused).
 pub fn numbers(v: &Dynamic, n: Option<usize>) -> Result<Vec<f64>, String> {
     let arr = v
         .clone()
@@ -175,6 +178,12 @@ pub fn numbers(v: &Dynamic, n: Option<usize>) -> Result<Vec<f64>, String> {
         return Err(format!("must have {n} numbers, got {}", arr.len()));
     }
     arr.iter()
-        .map(|d| number(d).ok_or_else(|| "must contain only numbers".to_string()))
+        .enumerate()
+        .map(|(k, d)| {
+            number(d).ok_or_else(|| match d.as_float() {
+                Ok(x) => format!("element {k} is {x}, not a finite number"),
+                Err(_) => "must contain only numbers".to_string(),
+            })
+        })
         .collect()
 }

@@ -306,7 +306,12 @@ joint("elbow", #{ type: "pin", parent: upper, child: lower, parent_frame: #{ tra
     #[test]
     fn non_finite_number_reports_its_line() {
         let p = first_problem("let x = 1.0 / 0.0;\nbody(\"a\", #{ mass: x });\n");
-        assert!(p.message.contains("non-finite"), "{}", p.message);
+        assert!(
+            p.message
+                .contains("option 'mass' is inf, not a finite number"),
+            "{}",
+            p.message
+        );
         assert_eq!(p.at.map(|a| a.line), Some(2));
     }
 

@@ -71,7 +71,7 @@ fn number_map(call: &str, key: &str, m: Map) -> Result<BTreeMap<String, f64>, St
         .map(|(k, v)| {
             number(&v)
                 .map(|x| (k.to_string(), x))
-                .ok_or_else(|| format!("{call}: '{key}.{k}' must be a number"))
+                .ok_or_else(|| format!("{call}: '{key}.{k}' must be a finite number"))
         })
         .collect()
 }

@@ -128,11 +128,35 @@ pub fn import_osim_str(
     }
     folders.extend(search_paths.iter().cloned());
     let model = Importer::new(&folders).run(&mut ctx)?;
+    refuse_invalid(&model, &ctx.file)?;
     Ok(ImportReport {
         model,
         warnings: ctx.warnings,
         ignored: ctx.ignored,
         version,
+    })
+}
+
+/// Refuses an imported model that does not validate (a joint whose parent and child are the same
+/// body, a cycle, a body not connected to ground, …) with the first problem at its element's line,
+/// so that every model the importer returns can be analysed.
+fn refuse_invalid(model: &Model, file: &str) -> Result<(), OsimError> {
+    let issues = paleomech_engine::model::validate(model);
+    let Some(first) = issues.first() else {
+        return Ok(());
+    };
+    let more = match issues.len() {
+        1 => String::new(),
+        n => format!(" ({} more problems)", n - 1),
+    };
+    Err(OsimError::Element {
+        file: file.to_string(),
+        line: first.at.map_or(1, |p| p.line as u32),
+        element: format!("/OpenSimDocument/Model[{}]", model.name),
+        message: format!(
+            "the imported model is not valid: {}{more}; fix the model in OpenSim or in the file",
+            first.message
+        ),
     })
 }
 

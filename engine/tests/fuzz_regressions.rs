@@ -1,0 +1,76 @@
+//! Inputs the fuzz campaign (`fuzz/run.sh`, docs/reliability.md) found to break a mesh reader's
+//! invariant, kept as regression tests: each file of `tests/data/fuzz/<format>/` must read as a
+//! valid mesh or give an error located inside the file, and the named cases must give the error
+//! that the fix introduced.
+
+use std::path::Path;
+
+use paleomech_engine::geometry::mesh::TriMesh;
+use paleomech_engine::geometry::mesh_io::{FormatError, Location};
+use paleomech_engine::geometry::{obj::parse_obj, ply::parse_ply, stl::parse_stl, vtp::parse_vtp};
+
+type Reader = fn(&[u8]) -> Result<TriMesh, FormatError>;
+
+const READERS: [(&str, Reader); 4] = [
+    ("obj", parse_obj),
+    ("stl", parse_stl),
+    ("ply", parse_ply),
+    ("vtp", parse_vtp),
+];
+
+fn input(format: &str, name: &str) -> Vec<u8> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz");
+    std::fs::read(dir.join(format).join(name)).unwrap()
+}
+
+#[test]
+fn every_stored_input_reads_validly_or_fails_inside_the_file() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz");
+    let mut n = 0;
+    for (format, read) in READERS {
+        let Ok(entries) = std::fs::read_dir(dir.join(format)) else {
+            continue;
+        };
+        for e in entries {
+            let path = e.unwrap().path();
+            let data = std::fs::read(&path).unwrap();
+            match read(&data) {
+                Ok(mesh) => mesh.validate().unwrap(),
+                Err(e) => assert!(
+                    e.location.lies_within(&data) && !e.message.is_empty(),
+                    "{}: {e}",
+                    path.display()
+                ),
+            }
+            n += 1;
+        }
+    }
+    assert!(n > 0, "no stored fuzz inputs");
+}
+
+/// "end_header" at the end of a comment line is not the end of the header (the reader used to
+/// take it as such and then numbered the body's lines one too far).
+#[test]
+fn ply_end_header_inside_a_comment_does_not_end_the_header() {
+    let data = input("ply", "end_header_inside_a_comment.ply");
+    let e = parse_ply(&data).unwrap_err();
+    assert_eq!(e.location, Location::Line(1), "{e}");
+    assert!(e.message.contains("no 'end_header' line"), "{e}");
+    let fixed =
+        String::from_utf8_lossy(&data).replacen("tetrlaend_header", "tetrla\nend_header", 1);
+    let e = parse_ply(fixed.as_bytes()).unwrap_err();
+    assert!(e.location.lies_within(fixed.as_bytes()), "{e}");
+}
+
+/// An appended array whose `offset` lies past the appended data is an error at the line of its
+/// declaration (it used to be placed at a byte offset past the end of the file).
+#[test]
+fn vtp_appended_offset_past_the_end_names_the_declaration() {
+    let data = input("vtp", "appended_offset_past_the_end.vtp");
+    let e = parse_vtp(&data).unwrap_err();
+    assert_eq!(e.location, Location::Line(9), "{e}");
+    assert!(
+        e.message.contains("offset 200") && e.message.contains("'offset'"),
+        "{e}"
+    );
+}
