@@ -74,3 +74,30 @@ fn vtp_appended_offset_past_the_end_names_the_declaration() {
         "{e}"
     );
 }
+
+/// Lone carriage returns in an ASCII array: XML reads each as a line break, but the file's lines
+/// are counted by '\n'; a bad number used to be placed on a line past the end of the file.
+#[test]
+fn vtp_bad_number_after_carriage_returns_names_a_line_of_the_file() {
+    let data = input("vtp", "carriage_returns_in_ascii_data.vtp");
+    let e = parse_vtp(&data).unwrap_err();
+    let line = 1 + data[..data.iter().position(|&b| b == b'%').unwrap()]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count();
+    assert_eq!(e.location, Location::Line(line), "{e}");
+    assert!(e.message.contains("found '%'"), "{e}");
+}
+
+/// A file holding only "end_header": the missing 'format' line used to be reported at line 2 of
+/// a one-line file; now it is "not a PLY file" at line 1, and a header without 'format' is an
+/// error at its end_header line.
+#[test]
+fn ply_header_without_ply_or_format_names_a_line_of_the_file() {
+    let e = parse_ply(&input("ply", "only_end_header.ply")).unwrap_err();
+    assert_eq!(e.location, Location::Line(1), "{e}");
+    assert!(e.message.contains("first line must be 'ply'"), "{e}");
+    let e = parse_ply(b"ply\nend_header\n").unwrap_err();
+    assert_eq!(e.location, Location::Line(2), "{e}");
+    assert!(e.message.contains("no 'format' line"), "{e}");
+}

@@ -207,8 +207,18 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriMesh, FormatError> {
             }
         }
     }
-    let encoding =
-        encoding.ok_or_else(|| FormatError::line(2, "PLY header has no 'format' line"))?;
+    if header.trim().is_empty() {
+        return Err(FormatError::line(
+            1,
+            "not a PLY file: first line must be 'ply'",
+        ));
+    }
+    let encoding = encoding.ok_or_else(|| {
+        FormatError::line(
+            end_header_line,
+            "PLY header has no 'format' line before 'end_header'",
+        )
+    })?;
     let body = &bytes[body_start..];
     let mut reader = match encoding {
         Encoding::Ascii => {

@@ -335,9 +335,16 @@ fn read_array(
         "ascii" => {
             let mut out = Vec::new();
             for child in node.children().filter(|c| c.is_text()) {
-                let text = child.text().unwrap_or("");
                 let first = line_of(doc, child.range().start);
-                for (l, tline) in (first..).zip(text.split('\n')) {
+                // Lines are counted in the file as written: the decoded text has XML's newline
+                // normalisation (a lone '\r' becomes '\n') and entities expanded, so it is used
+                // only when the source holds references or CDATA, with the node's first line.
+                let raw = &doc.input_text()[child.range()];
+                let decoded = child.text().unwrap_or("");
+                let verbatim = !raw.contains('&') && !raw.contains("<![CDATA[");
+                let (text, step) = if verbatim { (raw, 1) } else { (decoded, 0) };
+                for (k, tline) in text.split('\n').enumerate() {
+                    let l = first + k * step;
                     for tok in tline.split_whitespace() {
                         let v: f64 = tok.parse().map_err(|_| {
                             FormatError::line(l, format!("expected a number, found '{tok}'"))

@@ -224,7 +224,7 @@ fn bad_input_gives_positioned_errors() {
         ),
         (
             "let f = frame(#{ origin: [0.0, 0.0/0.0, 0.0], z: [0.0, 0.0, 1.0], y: [0.0, 1.0, 0.0] });",
-            "'origin' element 1 is NaN, not a finite number",
+            "'origin' must hold finite numbers only: element 1 is NaN",
         ),
         (
             "let m = mesh(\"tube.obj\");\nlet mp = mass_from_mesh(m, #{ density: 1000.0 });",

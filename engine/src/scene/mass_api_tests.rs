@@ -88,7 +88,7 @@ fn bad_hoops_give_positioned_errors() {
         ("hoops(#{ axis: \"x\", stations: [[0.0, 0.01, 0.01, 0.0, 0.0]], density: 1.0 })".into(), "at least 2 stations"),
         ("hoops(#{ axis: \"x\", stations: [[0.0, 0.01, 0.01, 0.0, 0.0], [0.2, 0.01, 0.01, 0.0, 0.0], [0.1, 0.01, 0.01, 0.0, 0.0]], density: 1.0 })".into(), "station 2 is at s = 0.1 m after s = 0.2 m"),
         ("hoops(#{ axis: \"y\", stations: [[0.0, -0.01, 0.01, 0.0, 0.0], [0.1, 0.01, 0.01, 0.0, 0.0]], density: 1.0 })".into(), "station 0: semi-axis a = -0.01"),
-        ("hoops(#{ axis: \"y\", stations: [[0.0, 0.01, 0.01, 0.0, 0.0], [0.1, 0.01, 0.0/0.0, 0.0, 0.0]], density: 1.0 })".into(), "station 1 must be [s, a, b, c1, c2] (m): element 2 is NaN, not a finite number"),
+        ("hoops(#{ axis: \"y\", stations: [[0.0, 0.01, 0.01, 0.0, 0.0], [0.1, 0.01, 0.0/0.0, 0.0, 0.0]], density: 1.0 })".into(), "station 1 must be [s, a, b, c1, c2] (m): it must hold finite numbers only: element 2 is NaN"),
         ("hoops(#{ axis: \"y\", stations: [[0.0, 0.01, 0.01, 0.0], [0.1, 0.01, 0.01, 0.0, 0.0]], density: 1.0 })".into(), "station 0 must be [s, a, b, c1, c2]"),
         (format!("hoops(#{{ axis: \"x\", stations: [{ok}] }})"), "'density' (kg/m³) is required"),
         (format!("hoops(#{{ mass: 1.0, parts: [#{{ axis: \"x\", stations: [{ok}], density: -1.0 }}] }})"), "part 0: 'density' must be"),

@@ -181,7 +181,7 @@ pub fn numbers(v: &Dynamic, n: Option<usize>) -> Result<Vec<f64>, String> {
         .enumerate()
         .map(|(k, d)| {
             number(d).ok_or_else(|| match d.as_float() {
-                Ok(x) => format!("element {k} is {x}, not a finite number"),
+                Ok(x) => format!("must hold finite numbers only: element {k} is {x}"),
                 Err(_) => "must contain only numbers".to_string(),
             })
         })
