@@ -21,7 +21,12 @@ fn ostrich() -> &'static Model {
 }
 
 fn check_error(text: &str, e: &MotionError) {
-    let MotionError::Format { file, line, message } = e else {
+    let MotionError::Format {
+        file,
+        line,
+        message,
+    } = e
+    else {
         panic!("reading text gave an I/O error: {e}");
     };
     assert_eq!(file, "fuzz.mot");
@@ -38,7 +43,12 @@ fuzz_target!(|data: &[u8]| {
         Ok(t) => {
             assert_eq!(t.time.len(), t.rows.len());
             assert!(t.rows.iter().all(|r| r.len() == t.columns.len()));
-            assert!(t.time.iter().chain(t.rows.iter().flatten()).all(|v| v.is_finite()));
+            assert!(
+                t.time
+                    .iter()
+                    .chain(t.rows.iter().flatten())
+                    .all(|v| v.is_finite())
+            );
         }
         Err(e) => check_error(text, &e),
     }
@@ -47,7 +57,12 @@ fuzz_target!(|data: &[u8]| {
         Ok(m) => {
             assert_eq!(m.time.len(), m.values.len());
             assert!(m.values.iter().all(|r| r.len() == m.coordinates.len()));
-            assert!(m.time.iter().chain(m.values.iter().flatten()).all(|v| v.is_finite()));
+            assert!(
+                m.time
+                    .iter()
+                    .chain(m.values.iter().flatten())
+                    .all(|v| v.is_finite())
+            );
             for pose in m.poses(model) {
                 assert_eq!(pose.len(), model.coordinates.len());
                 assert!(pose.iter().all(|v| v.is_finite()));

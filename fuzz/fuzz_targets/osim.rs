@@ -13,10 +13,17 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     // Meshes are looked up in a folder that does not exist: only the XML is exercised.
-    match import_osim_str(text, Path::new("/nonexistent-paleomech-fuzz/fuzz.osim"), &[]) {
+    match import_osim_str(
+        text,
+        Path::new("/nonexistent-paleomech-fuzz/fuzz.osim"),
+        &[],
+    ) {
         Ok(report) => {
             let issues = validate(&report.model);
-            assert!(issues.is_empty(), "imported model does not validate: {issues:?}");
+            assert!(
+                issues.is_empty(),
+                "imported model does not validate: {issues:?}"
+            );
             assert!(
                 !paleomech_fuzz::has_non_finite(&report.model),
                 "imported model holds a non-finite number"

@@ -18,8 +18,14 @@ fuzz_target!(|data: &[u8]| {
     match load_scene_source(&dir.join("scene.rhai"), dir, text) {
         Ok(scene) => {
             assert!(validate(&scene.model).is_empty());
-            assert!(!paleomech_fuzz::has_non_finite(&scene.model), "non-finite model");
-            assert!(!paleomech_fuzz::has_non_finite(&scene.study), "non-finite study");
+            assert!(
+                !paleomech_fuzz::has_non_finite(&scene.model),
+                "non-finite model"
+            );
+            assert!(
+                !paleomech_fuzz::has_non_finite(&scene.study),
+                "non-finite study"
+            );
         }
         Err(e) => {
             assert!(!e.problems().is_empty());
@@ -27,7 +33,11 @@ fuzz_target!(|data: &[u8]| {
             for p in e.problems() {
                 assert!(!p.message.is_empty());
                 if let Some(at) = p.at {
-                    assert!(at.line <= lines + 1, "problem at line {} of {lines}", at.line);
+                    assert!(
+                        at.line <= lines + 1,
+                        "problem at line {} of {lines}",
+                        at.line
+                    );
                 }
             }
         }

@@ -24,7 +24,11 @@ pub fn check_mesh_result(data: &[u8], result: Result<TriMesh, FormatError>) {
 
 /// The error is located inside `data` and says something.
 pub fn check_location(data: &[u8], e: &FormatError) {
-    assert!(!e.message.is_empty(), "error without a message at {}", e.location);
+    assert!(
+        !e.message.is_empty(),
+        "error without a message at {}",
+        e.location
+    );
     assert!(
         e.location.lies_within(data),
         "error outside a {}-byte, {}-line input: {e}",
@@ -41,7 +45,10 @@ pub fn check_mesh(mesh: &TriMesh) {
         assert!(v.is_finite(), "vertex {i} is not finite: {v:?}");
     }
     for (t, tri) in mesh.triangles.iter().enumerate() {
-        assert!(tri.iter().all(|&k| (k as usize) < n), "triangle {t} {tri:?} with {n} vertices");
+        assert!(
+            tri.iter().all(|&k| (k as usize) < n),
+            "triangle {t} {tri:?} with {n} vertices"
+        );
     }
     for (name, tris) in &mesh.groups {
         assert!(
