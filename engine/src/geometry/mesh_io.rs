@@ -188,9 +188,7 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat, name: &Path) -> Result<TriMe
 pub fn unterminated_last_line(bytes: &[u8], comment: Option<u8>) -> Option<usize> {
     let last_break = bytes.iter().rposition(|&b| b == b'\n');
     let tail = &bytes[last_break.map_or(0, |p| p + 1)..];
-    let Some(first) = tail.iter().position(|b| !b.is_ascii_whitespace()) else {
-        return None;
-    };
+    let first = tail.iter().position(|b| !b.is_ascii_whitespace())?;
     if comment == Some(tail[first]) {
         return None;
     }
