@@ -111,10 +111,10 @@ fn the_scene_has_many_literals_and_loads_unchanged() {
 #[test]
 fn every_single_injection_is_refused_or_harmless() {
     for k in 0..literals(SCENE).len() {
-        for j in 0..3 {
+        for (j, injection) in INJECTIONS.iter().enumerate() {
             let text = injected(&[(k, j)]);
             if let Err(e) = check(&text) {
-                panic!("literal {k} ← {}: {e}\n{text}", INJECTIONS[j]);
+                panic!("literal {k} ← {injection}: {e}\n{text}");
             }
         }
     }
