@@ -29,6 +29,19 @@ impl fmt::Display for Location {
     }
 }
 
+impl Location {
+    /// Whether this location exists in the file `data`: a line between 1 and the number of
+    /// lines (a last line without a line break counts), a byte offset not past the end, or the
+    /// whole file.
+    pub fn lies_within(&self, data: &[u8]) -> bool {
+        match *self {
+            Location::Line(l) => l >= 1 && l <= 1 + data.iter().filter(|&&b| b == b'\n').count(),
+            Location::Byte(b) => b <= data.len(),
+            Location::File => true,
+        }
+    }
+}
+
 /// A parse error inside one format reader, before the file name is attached.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{location}: {message}")]
@@ -161,6 +174,37 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat, name: &Path) -> Result<TriMe
         path: name.to_path_buf(),
         error,
     })
+}
+
+/// The 1-based number of the last line of `bytes` when that line is not terminated by a line
+/// break and holds something other than whitespace, i.e. when a line-oriented text file (OBJ,
+/// ASCII PLY, motions) ends in the middle of a line, the usual sign of a truncated copy or
+/// download. `None` when the file ends with `\n`, with whitespace only after the last one, or with
+/// a comment line beginning with `comment` (a comment holds no data, and some exporters end the
+/// file with one, e.g. OBJ's `# End of File`).
+///
+/// Line-oriented formats have no end marker, so a record cut inside a number (`v 1 2 3.25` cut to
+/// `v 1 2 3.2`) would otherwise be read as a smaller, valid value.
+pub fn unterminated_last_line(bytes: &[u8], comment: Option<u8>) -> Option<usize> {
+    let last_break = bytes.iter().rposition(|&b| b == b'\n');
+    let tail = &bytes[last_break.map_or(0, |p| p + 1)..];
+    let first = tail.iter().position(|b| !b.is_ascii_whitespace())?;
+    if comment == Some(tail[first]) {
+        return None;
+    }
+    Some(1 + bytes.iter().filter(|&&b| b == b'\n').count())
+}
+
+/// The error for a text file of `format` whose last line (`line`, 1-based) has no line break.
+pub(crate) fn truncated_line_error(format: &str, line: usize) -> FormatError {
+    FormatError::line(
+        line,
+        format!(
+            "the {format} file ends in the middle of line {line} (no line break after it): it looks \
+             truncated, so its last record may be cut short; copy or export the file again, or end \
+             the line with a line break if it is complete"
+        ),
+    )
 }
 
 /// Parses one decimal number token (f64), for the text readers.

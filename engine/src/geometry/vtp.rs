@@ -335,9 +335,16 @@ fn read_array(
         "ascii" => {
             let mut out = Vec::new();
             for child in node.children().filter(|c| c.is_text()) {
-                let text = child.text().unwrap_or("");
                 let first = line_of(doc, child.range().start);
-                for (l, tline) in (first..).zip(text.split('\n')) {
+                // Lines are counted in the file as written: the decoded text has XML's newline
+                // normalisation (a lone '\r' becomes '\n') and entities expanded, so it is used
+                // only when the source holds references or CDATA, with the node's first line.
+                let raw = &doc.input_text()[child.range()];
+                let decoded = child.text().unwrap_or("");
+                let verbatim = !raw.contains('&') && !raw.contains("<![CDATA[");
+                let (text, step) = if verbatim { (raw, 1) } else { (decoded, 0) };
+                for (k, tline) in text.split('\n').enumerate() {
+                    let l = first + k * step;
                     for tok in tline.split_whitespace() {
                         let v: f64 = tok.parse().map_err(|_| {
                             FormatError::line(l, format!("expected a number, found '{tok}'"))
@@ -368,11 +375,16 @@ fn read_array(
                 .attribute("offset")
                 .and_then(|o| o.trim().parse().ok())
                 .ok_or_else(|| err("appended DataArray has no valid 'offset'".into()))?;
-            ctx.appended(offset).map_err(|m| {
-                FormatError::byte(
+            ctx.appended(offset).map_err(|m| match m {
+                // The offset points nowhere in the file: the fault is the declaration's.
+                BinaryError::Offset(_) => FormatError::line(
+                    line,
+                    format!("appended DataArray: {m}; check its 'offset' attribute"),
+                ),
+                _ => FormatError::byte(
                     ctx.appended_offset + offset,
                     format!("appended DataArray declared at line {line}: {m}"),
-                )
+                ),
             })?
         }
         other => return Err(err(format!("unknown DataArray format '{other}'"))),
