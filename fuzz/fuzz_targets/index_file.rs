@@ -4,7 +4,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use paleomech_engine::geometry::selection::{SelectionError, parse_index_file};
+use paleomech_engine::geometry::{SelectionError, parse_index_file};
 
 fuzz_target!(|data: &[u8]| {
     let Some((head, rest)) = data.split_at_checked(2) else {

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use paleomech_engine::geometry::obj::parse_obj;
+use paleomech_engine::geometry::parse_obj;
 
 fuzz_target!(|data: &[u8]| {
     paleomech_fuzz::check_mesh_result(data, parse_obj(data));

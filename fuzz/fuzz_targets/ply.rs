@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use paleomech_engine::geometry::ply::parse_ply;
+use paleomech_engine::geometry::parse_ply;
 
 fuzz_target!(|data: &[u8]| {
     paleomech_fuzz::check_mesh_result(data, parse_ply(data));
