@@ -12,12 +12,11 @@ mod motion;
 mod output;
 mod playback;
 mod record;
-mod replay;
 pub mod rom;
 mod run;
 mod sensitivity;
 mod study_output;
-mod sweep;
+pub mod sweep;
 mod sweep_svg;
 
 use std::path::PathBuf;

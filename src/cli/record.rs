@@ -1,7 +1,7 @@
 //! The Rerun recording of `paleomech run`: the model at its default pose, then every study
 //! combination as it is solved by the ECS stages (posture → paths and moment arms → loads →
 //! maximal load λ* → static optimisation at λ* → activations), one tick each, on the `tick` and
-//! `load_factor_milli` timelines; then every combination's forward-dynamics replay ([`super::replay`]) on its own
+//! `load_factor_milli` timelines; then every combination's forward-dynamics replay ([`paleomech_rapier::replay_study`]) on its own
 //! timeline, [`REPLAY_TIMELINE`], under `replay/<posture>/<variant>/…`:
 //!
 //! | path | archetype |
@@ -24,7 +24,7 @@ use paleomech_rerun::{
 use re_sdk_types::archetypes::{LineStrips3D, Scalars, TransformAxes3D};
 
 use super::CliError;
-use super::replay::CombinationReplay;
+use paleomech_rapier::CombinationReplay;
 
 /// The timeline of the forward-dynamics replays: sequence = replay time in µs, round(t·10⁶).
 pub const REPLAY_TIMELINE: &str = "replay_time_us";

@@ -10,7 +10,7 @@ use paleomech_engine::ecs::run_study_in;
 
 use paleomech_rerun::RecordingSink;
 
-use super::{CliError, figures, load_model_source, record, replay, study_output, write_atomically};
+use super::{CliError, figures, load_model_source, record, study_output, write_atomically};
 
 /// Folder of the default study.
 pub const DEFAULT_SCENE: &str = "scenes/coelophysis";
@@ -105,7 +105,7 @@ pub fn run(
     if let Some(spec) = &scene.study {
         let mut results = run_study_in(&mut sim, spec, recording.then_some(record::ACTIVATIONS_AT))
             .map_err(|e| CliError::user(e.to_string()))?;
-        let replays = replay::replay_study(&scene.model, spec, &mut results);
+        let replays = paleomech_rapier::replay_study(&scene.model, spec, &mut results);
         let json =
             serde_json::to_vec_pretty(&results).map_err(|e| CliError::Internal(e.to_string()))?;
         write("results.json", &json)?;

@@ -27,6 +27,7 @@ pub struct SweepArgs {
     /// `merge` or `slurm`; without one, runs the sweep (or one shard of it).
     #[command(subcommand)]
     pub action: Option<SweepAction>,
+    /// What the sweep runs (without a subcommand).
     #[command(flatten)]
     pub run: SweepRunArgs,
 }
@@ -84,6 +85,7 @@ pub struct SweepRunArgs {
 /// Arguments of `paleomech sweep slurm`.
 #[derive(Debug, Args)]
 pub struct SlurmArgs {
+    /// What each array task runs.
     #[command(flatten)]
     pub run: SweepRunArgs,
     /// Number of array tasks (= shards).

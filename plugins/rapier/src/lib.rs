@@ -127,6 +127,7 @@ pub mod playback;
 pub mod plugin;
 mod replay;
 mod state;
+mod study_replay;
 
 pub use build::{BuildOptions, RapierModel};
 pub use contact::{ContactColliders, FootContact, FootShape, FootSpec, foot_contact_forces};
@@ -139,3 +140,4 @@ pub use loads::{
 pub use playback::{Playback, PlaybackFrame, PlaybackOptions, playback};
 pub use plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 pub use replay::{InitialAccelerations, Replay, initial_accelerations, replay};
+pub use study_replay::{CombinationReplay, Trajectory, replay_study};

@@ -1,14 +1,14 @@
 //! The forward-dynamics check of every study combination (rapier's [`ForwardDynamicsPlugin`] in
 //! the schedule): the static-optimisation solution at 80% of λ* is replayed from rest with activations, reserves, gravity and the GRF
 //! held; its initial generalised accelerations and its drift after 50 ms go into `results.json`,
-//! and its trajectory is handed to the recording ([`super::record`]).
+//! and its trajectory is returned for the recording (the CLI's `record` module draws it).
 
+use crate::BuildOptions;
+use crate::plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 use paleomech_engine::ecs::{LoadCase, PrescribedCoordinates, Sim};
 use paleomech_engine::model::Model;
 use paleomech_engine::optimize::fmax_from_results;
 use paleomech_engine::optimize::{ReplayCheck, StudyResults, StudySpec};
-use paleomech_rapier::BuildOptions;
-use paleomech_rapier::plugin::{ForwardDynamics, ForwardDynamicsPlugin};
 
 /// Fraction of λ* replayed (issue: the SO solution at 80% of λ*).
 const REPLAY_LOAD_FRACTION: f64 = 0.8;
