@@ -46,3 +46,42 @@ fn the_readme_scene_runs() {
     assert!(!out.join("recording.rrd").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn timings_print_one_line_per_stage_and_a_total() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = std::env::temp_dir().join(format!("paleomech-timings-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_paleomech"))
+        .args([
+            "run",
+            "scenes/examples/minimal_study",
+            "--out",
+            out.to_str().unwrap(),
+            "--timings",
+        ])
+        .current_dir(root)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let seconds = |stage: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("timing {stage}: ")))
+            .unwrap_or_else(|| panic!("no timing line for {stage} in:\n{text}"));
+        line.trim_start_matches(&format!("timing {stage}: "))
+            .trim_end_matches(" s")
+            .parse()
+            .unwrap()
+    };
+    let stages = ["scene", "model", "study", "replays", "outputs", "recording"];
+    let sum: f64 = stages.iter().map(|s| seconds(s)).sum();
+    let total = seconds("total");
+    assert!(stages.iter().all(|s| seconds(s) >= 0.0));
+    // The stages cover the run: their sum is the total to the printed rounding (1 ms each).
+    assert!(
+        (total - sum).abs() <= 0.001 * (stages.len() + 1) as f64 + 0.002,
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

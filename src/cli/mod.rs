@@ -18,6 +18,7 @@ mod sensitivity;
 mod study_output;
 pub mod sweep;
 mod sweep_svg;
+mod timings;
 
 use std::path::PathBuf;
 
@@ -74,6 +75,10 @@ pub enum Command {
         /// highest λ* in the first posture).
         #[arg(long, value_name = "NAME")]
         figure_variant: Option<String>,
+        /// Print the wall-clock seconds of each stage (scene, model, study, replays, outputs,
+        /// build report, recording) and the total.
+        #[arg(long)]
+        timings: bool,
     },
     /// Print a model: bodies, joints, coordinates with ranges, masses, wrap surfaces, muscles.
     Inspect {
@@ -135,6 +140,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             spawn,
             connect,
             figure_variant,
+            timings,
         } => run::run(
             scene,
             out,
@@ -144,6 +150,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 connect,
             },
             figure_variant,
+            timings,
         ),
         Command::Inspect { model } => inspect::inspect(&model),
         Command::Fit(args) => fit::fit(&args),

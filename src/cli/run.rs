@@ -10,6 +10,7 @@ use paleomech_engine::ecs::run_study_in;
 
 use paleomech_rerun::RecordingSink;
 
+use super::timings::StageTimer;
 use super::{CliError, figures, load_model_source, record, study_output, write_atomically};
 
 /// Folder of the default study.
@@ -27,7 +28,9 @@ pub fn run(
     out: Option<PathBuf>,
     flags: RecordFlags,
     figure_variant: Option<String>,
+    timings: bool,
 ) -> Result<(), CliError> {
+    let mut timer = StageTimer::new(timings);
     let path = match scene {
         Some(p) => p,
         None => {
@@ -44,6 +47,7 @@ pub fn run(
     // A scene folder, a .rhai file or an OpenSim .osim model (which has no study: run writes its
     // resolved model, default pose and recording).
     let scene = load_model_source(&path)?.scene;
+    timer.lap("scene");
     if let (Some(v), Some(spec)) = (&figure_variant, &scene.study)
         && !spec.variants.iter().any(|s| &s.name == v)
     {
@@ -95,6 +99,7 @@ pub fn run(
         out.display(),
         out.display()
     );
+    timer.lap("model");
     // The build steps' report (fits, frames, masses) and, with a reference model, the
     // comparison with it.
     let mut validation = match scene.build.validation(&scene.model) {
@@ -105,7 +110,9 @@ pub fn run(
     if let Some(spec) = &scene.study {
         let mut results = run_study_in(&mut sim, spec, recording.then_some(record::ACTIVATIONS_AT))
             .map_err(|e| CliError::user(e.to_string()))?;
+        timer.lap("study");
         let replays = paleomech_rapier::replay_study(&scene.model, spec, &mut results);
+        timer.lap("replays");
         let json =
             serde_json::to_vec_pretty(&results).map_err(|e| CliError::Internal(e.to_string()))?;
         write("results.json", &json)?;
@@ -135,6 +142,7 @@ pub fn run(
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+        timer.lap("outputs");
         if let (Some(v), Some(r)) = (validation.as_mut(), scene.build.reference.as_ref()) {
             let original = paleomech_engine::optimize::run_study(&r.model, spec).map_err(|e| {
                 CliError::user(format!("the study on the reference {}: {e}", r.label))
@@ -150,12 +158,14 @@ pub fn run(
         study = Some((spec, results, replays));
     }
     if !scene.build.is_empty() {
+        timer.lap("reference study");
         let report = scene.build.report(validation.as_ref());
         let bytes =
             serde_json::to_vec_pretty(&report).map_err(|e| CliError::Internal(e.to_string()))?;
         write("build_report.json", &bytes)?;
         print!("{}", paleomech_engine::build::summary(&report));
         println!("wrote {}/build_report.json", out.display());
+        timer.lap("build report");
     }
     if recording
         && let Some(path) = record::finish(
@@ -169,7 +179,9 @@ pub fn run(
             path.display(),
             path.display()
         );
+        timer.lap("recording");
     }
+    timer.total();
     Ok(())
 }
 
