@@ -17,6 +17,7 @@ mod run;
 mod sensitivity;
 mod study_output;
 pub mod sweep;
+mod sweep_record;
 mod sweep_svg;
 mod timings;
 

@@ -390,6 +390,8 @@ fn finish(
         &sweep_svg::histograms(combinations, samples),
     )?;
     let mut wrote = vec!["samples.csv", "summary.json", "histograms.svg"];
+    super::sweep_record::record_sweep(out, plan, names, combinations, samples, &summary)?;
+    wrote.push("sweep.rrd");
     if let Some(sobol) = &summary.sobol {
         write(&out.join("sobol.svg"), &sweep_svg::sobol_bars(names, sobol))?;
         wrote.push("sobol.svg");

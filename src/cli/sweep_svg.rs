@@ -43,16 +43,10 @@ pub fn histograms(combinations: &[String], samples: &[SampleOutcome]) -> String 
         if v.is_empty() {
             continue;
         }
-        let (lo, hi) = v
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(*x), b.max(*x))
-            });
-        let span = if hi > lo { hi - lo } else { 1.0 };
-        let mut bins = [0usize; 20];
-        for x in &v {
-            bins[(((x - lo) / span) * 20.0).floor().clamp(0.0, 19.0) as usize] += 1;
-        }
+        let Some(h) = paleomech_engine::sweep::histogram(&v, 20) else {
+            continue;
+        };
+        let (lo, hi, bins) = (h.lo, h.hi, h.counts);
         let top = *bins.iter().max().unwrap_or(&1) as f64;
         let (bw, bh, base) = ((pw - 40.0) / 20.0, ph - 70.0, y0 + ph - 40.0);
         for (i, b) in bins.iter().enumerate() {

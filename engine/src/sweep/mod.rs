@@ -23,7 +23,7 @@ pub use table::*;
 pub use design::{Design, Plan};
 pub use distribution::Distribution;
 pub use sobol::{SobolIndex, sobol_indices};
-pub use stats::{Summary, summarise};
+pub use stats::{Histogram, Summary, histogram, summarise};
 
 use thiserror::Error;
 

@@ -1,4 +1,5 @@
-//! Summary statistics of sweep outputs: mean, sample standard deviation and quantiles.
+//! Summary statistics of sweep outputs: mean, sample standard deviation, quantiles and
+//! histograms.
 
 use serde::Serialize;
 
@@ -53,9 +54,61 @@ pub fn summarise(values: &[f64]) -> Option<Summary> {
     })
 }
 
+/// Equal-width bins over the finite range [lo, hi] of some values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Histogram {
+    /// Smallest finite value (the left edge of the first bin).
+    pub lo: f64,
+    /// Largest finite value (the right edge of the last bin).
+    pub hi: f64,
+    /// Count per bin; bin i covers [lo + i w, lo + (i + 1) w) with w = (hi − lo) / bins, the
+    /// last bin closed (holds hi). When all values are equal every value is in bin 0.
+    pub counts: Vec<usize>,
+}
+
+/// The [`Histogram`] of the finite entries of `values` in `bins` equal-width bins (at least
+/// one); None when no value is finite.
+pub fn histogram(values: &[f64], bins: usize) -> Option<Histogram> {
+    let bins = bins.max(1);
+    let finite = || values.iter().copied().filter(|x| x.is_finite());
+    let (lo, hi) = finite().fold(None, |acc: Option<(f64, f64)>, x| match acc {
+        None => Some((x, x)),
+        Some((a, b)) => Some((a.min(x), b.max(x))),
+    })?;
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let mut counts = vec![0usize; bins];
+    for x in finite() {
+        let i = (((x - lo) / span) * bins as f64).floor();
+        counts[(i.max(0.0) as usize).min(bins - 1)] += 1;
+    }
+    Some(Histogram { lo, hi, counts })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn histogram_bins_equal_widths_and_skips_non_finite() {
+        let v = [
+            0.0,
+            0.1,
+            0.25,
+            0.5,
+            0.74,
+            0.75,
+            1.0,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        let h = histogram(&v, 4).unwrap();
+        assert_eq!((h.lo, h.hi), (0.0, 1.0));
+        // [0, .25): 0, .1; [.25, .5): .25; [.5, .75): .5, .74; [.75, 1]: .75, 1.
+        assert_eq!(h.counts, vec![2, 1, 2, 2]);
+        assert_eq!(histogram(&[2.0, 2.0], 3).unwrap().counts, vec![2, 0, 0]);
+        assert!(histogram(&[f64::NAN], 3).is_none());
+        assert_eq!(histogram(&[1.0], 0).unwrap().counts, vec![1]);
+    }
 
     #[test]
     fn summary_of_one_to_five_has_the_closed_forms() {
