@@ -18,6 +18,7 @@
 //! between them and the components.
 
 use bevy_ecs::prelude::*;
+use rayon::prelude::*;
 
 use super::components::{
     Activation, CompiledPaths, CoordinateValue, GroundReactionForce, Kinematics, ModelResource,
@@ -26,8 +27,10 @@ use super::components::{
 use super::loads_system::{GeneralisedLoads, LoadCase, LoadFactor, StaticOptimisationResult};
 use super::sim::{Sim, SimError};
 use crate::model::Model;
+use crate::optimize::max_load::max_load_bisection;
 use crate::optimize::problem::StaticProblem;
 use crate::optimize::speed::BirdsModel;
+use crate::optimize::study::BISECTION_TOLERANCE;
 use crate::optimize::study::{
     Combination, PostureSolution, PreparedPosture, StudyContext, StudyError, StudyResults,
     StudySpec, VariantEstimates, fmax_of, resolve_strength, solve_combination, solve_posture,
@@ -325,24 +328,46 @@ pub fn combination_problem(
 /// tick per posture × variant, posture-major, then the excursions. `activations_at`: see
 /// [`StudyRun::activations_at`]. The study resources are removed afterwards, so later ticks
 /// behave as before; the last combination's pose, paths and activations stay in the world.
+///
+/// The bisection cross-check (`spec.bisection_cross_check`) runs after the ticks, on each
+/// combination's own problem across rayon's threads: the same function on the same problem as
+/// inside the tick, so the same `bisection_grf_bw` for any thread count.
 pub fn run_study_in(
     sim: &mut Sim,
     spec: &StudySpec,
     activations_at: Option<f64>,
 ) -> Result<StudyResults, StudyError> {
-    let model = begin(sim, spec, activations_at)?;
+    let ticked = StudySpec {
+        bisection_cross_check: false,
+        ..spec.clone()
+    };
+    let model = begin(sim, &ticked, activations_at)?;
     let estimates = sim.world.resource::<StudyRun>().strength_estimates.clone();
-    let mut combinations = Vec::with_capacity(spec.postures.len() * spec.variants.len());
+    let n = spec.postures.len() * spec.variants.len();
+    let (mut combinations, mut problems) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let outcome = (|| {
         for p in 0..spec.postures.len() {
             for v in 0..spec.variants.len() {
-                combinations.push(tick_combination(sim, p, v)?.0);
+                let (c, problem) = tick_combination(sim, p, v)?;
+                combinations.push(c);
+                problems.push(problem);
             }
         }
         Ok(())
     })();
     end(sim);
     outcome?;
+    if spec.bisection_cross_check {
+        combinations
+            .par_iter_mut()
+            .zip(problems.par_iter())
+            .filter(|(c, _)| c.max_vertical_grf_bw.is_some())
+            .for_each(|(c, problem)| {
+                c.bisection_grf_bw = max_load_bisection(problem, BISECTION_TOLERANCE)
+                    .ok()
+                    .map(|b| b.load_factor);
+            });
+    }
     study_results(&model, spec, combinations, estimates)
 }
 
