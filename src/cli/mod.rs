@@ -1,6 +1,7 @@
 //! Command-line parsing and dispatch.
 
 mod continuity;
+mod export_mjcf;
 mod export_osim;
 mod figures;
 pub mod fit;
@@ -101,6 +102,9 @@ pub enum Command {
     MomentArms(moment_arms::MomentArmsArgs),
     /// Write a scene's model (or an imported .osim) as an OpenSim 4.6 .osim file.
     ExportOsim(export_osim::ExportOsimArgs),
+    /// Write a scene's model (or an imported .osim) as a MuJoCo MJCF file with STL meshes, and
+    /// print every approximation with its measured length error.
+    ExportMjcf(export_mjcf::ExportMjcfArgs),
     /// Sweep each coordinate over its range and report every jump in a muscle's length or
     /// moment arm, with its reason (continuity.csv, continuity.svg).
     Continuity(continuity::ContinuityArgs),
@@ -154,6 +158,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Playback(args) => playback::playback_command(&args),
         Command::MomentArms(args) => moment_arms::moment_arms(&args),
         Command::ExportOsim(args) => export_osim::export_osim_command(&args),
+        Command::ExportMjcf(args) => export_mjcf::export_mjcf_command(&args),
         Command::Continuity(args) => continuity::continuity_command(&args),
         Command::Sensitivity(args) => sensitivity::sensitivity_command(&args),
         Command::Sweep(args) => sweep::sweep_command(&args),
