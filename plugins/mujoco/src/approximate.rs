@@ -85,8 +85,7 @@ pub fn mujoco_equivalent(model: &Model, poses: usize, seed: u64) -> Result<Equiv
         });
     }
     current.wrap_mode = WrapMode::Geodesic;
-    let layers: [fn(&Model, &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError>; 3] =
-        [point_layer, shape_layer, segment_layer];
+    let layers: [Layer; 3] = [point_layer, shape_layer, segment_layer];
     for (k, layer) in layers.iter().enumerate() {
         let pending = layer(&current, &qs)?;
         if pending.is_empty() {
@@ -116,6 +115,9 @@ pub fn mujoco_equivalent(model: &Model, poses: usize, seed: u64) -> Result<Equiv
         poses: qs,
     })
 }
+
+/// One layer: the approximations it proposes for a model, given the measurement poses.
+type Layer = fn(&Model, &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError>;
 
 /// An approximation before measurement.
 struct Pending {

@@ -134,12 +134,12 @@ pub fn apply_fits(model: &mut Model, equalities: &[MjEquality], tolerance: f64) 
 pub fn quartic_as_polynomial(y0: f64, a: &[f64; 5], s: f64, c: f64) -> CoordinateFunction {
     // b_k = a_k s^k; expand Σ b_k (x − c)^k binomially.
     let mut mono = [0.0; 5];
-    for k in 0..5 {
-        let b = a[k] * s.powi(k as i32);
+    for (k, ak) in a.iter().enumerate() {
+        let b = ak * s.powi(k as i32);
         let mut binom = 1.0;
-        for j in 0..=k {
-            // term b * C(k, j) x^j (−c)^(k−j)
-            mono[j] += b * binom * (-c).powi((k - j) as i32);
+        for (j, m) in mono.iter_mut().enumerate().take(k + 1) {
+            // b · C(k, j) · x^j · (−c)^(k−j)
+            *m += b * binom * (-c).powi((k - j) as i32);
             binom = binom * (k - j) as f64 / (j + 1) as f64;
         }
     }
@@ -183,7 +183,9 @@ pub fn resolved_defaults(model: &Model) -> Vec<f64> {
     q
 }
 
-/// What drives one transform axis, resolved to a free coordinate.
+/// What drives one transform axis, resolved to a free coordinate (few per model: the size of
+/// the driven variant costs nothing).
+#[allow(clippy::large_enum_variant)]
 enum Drive {
     /// Constant at the default value.
     Fixed,

@@ -14,8 +14,8 @@ pub struct QuarticFit {
     pub max_error: f64,
 }
 
-/// Fits g(u) ≈ f(x0 + u) − f(x0) over x ∈ [lo, hi] ([`FIT_SAMPLES`] evenly spaced samples,
-/// least squares on u scaled to [−1, 1] for conditioning). Inputs: `f` (y from x), `x0`, the
+/// Fits g(u) ≈ f(x0 + u) − f(x0) with g(0) = 0 (a0 = 0) over x ∈ [lo, hi] ([`FIT_SAMPLES`]
+/// evenly spaced samples, least squares on u scaled to [−1, 1] for conditioning). Inputs: `f` (y from x), `x0`, the
 /// interval. Output: the coefficients and the largest sample error. A polynomial of degree ≤ 4
 /// is reproduced to rounding (`max_error` ~1e-15 of its values).
 pub fn fit_quartic(f: impl Fn(f64) -> f64, x0: f64, lo: f64, hi: f64) -> QuarticFit {
@@ -41,6 +41,14 @@ pub fn fit_quartic(f: impl Fn(f64) -> f64, x0: f64, lo: f64, hi: f64) -> Quartic
             }
         }
     }
+    // a0 = 0: the quartic passes through the reference, so the default pose (qpos0) satisfies
+    // the equality exactly.
+    a[0] = [0.0; 5];
+    for row in a.iter_mut() {
+        row[0] = 0.0;
+    }
+    a[0][0] = 1.0;
+    b[0] = 0.0;
     let scaled = solve5(a, b);
     let mut coefficients = [0.0; 5];
     for (k, c) in coefficients.iter_mut().enumerate() {
@@ -80,8 +88,9 @@ fn solve5(mut a: [[f64; 5]; 5], mut b: [f64; 5]) -> [f64; 5] {
         }
         for r in col + 1..5 {
             let f = a[r][col] / a[col][col];
-            for c in col..5 {
-                a[r][c] -= f * a[col][c];
+            let pivot_row = a[col];
+            for (x, p) in a[r].iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
             }
             b[r] -= f * b[col];
         }
@@ -118,6 +127,7 @@ mod tests {
     #[test]
     fn reports_the_error_of_a_function_it_cannot_carry() {
         let fit = fit_quartic(|x: f64| x.abs(), 0.0, -1.0, 1.0);
-        assert!(fit.max_error > 1e-3 && fit.max_error < 0.1, "{fit:?}");
+        assert!(fit.max_error > 1e-3 && fit.max_error < 0.3, "{fit:?}");
+        assert_eq!(fit.coefficients[0], 0.0);
     }
 }

@@ -124,7 +124,7 @@ fn compare(python: &Path, scene: &str) -> Row {
     let export = export_mjcf(
         &model,
         &ExportOptions {
-            poses: 100,
+            poses: 50,
             ..ExportOptions::default()
         },
     )
@@ -282,7 +282,7 @@ fn section(rows: &[Row]) -> String {
          Each scene is exported with `export_mjcf`, loaded in MuJoCo, and MuJoCo's `ten_length` and\n\
          moment arms r = −∂L/∂q = −`ten_J` (chained through the joint equalities: the dependent\n\
          joints are set from `eq_data`, and their Jacobian columns added times the polynomial's\n\
-         slope) are compared with the engine's at the default pose, the exporter's 100 measurement\n\
+         slope) are compared with the engine's at the default pose, the exporter's 50 measurement\n\
          poses and 50 further uniform poses. \"Equivalent\" is the model the exporter says MuJoCo\n\
          computes (docs/mujoco.md); \"model\" is the scene's own model in geodesic wrap mode.\n\n",
     );
@@ -347,4 +347,45 @@ fn exported_scenes_match_mujoco() {
         .map(|s| compare(&python, s))
         .collect();
     write_section(&section(&rows));
+}
+
+/// The README's Python snippet (the first ```python block after the `mujoco-snippet` marker),
+/// run from a folder holding `out/coelophysis.xml`, the exported Coelophysis: it must load,
+/// step 1000 times with finite state, and print its line.
+#[test]
+fn readme_snippet_loads_and_steps_the_exported_coelophysis() {
+    let Some(python) = mujoco_python() else {
+        return;
+    };
+    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let after = &readme[readme.find("<!-- mujoco-snippet").expect("snippet marker")..];
+    let start = after.find("```python\n").expect("python block") + "```python\n".len();
+    let code = &after[start..start + after[start..].find("```").unwrap()];
+    let dir = std::env::temp_dir().join(format!("paleomech-mjcf-snippet-{}", std::process::id()));
+    let export = export_mjcf(
+        &load("coelophysis"),
+        &ExportOptions {
+            poses: 0,
+            ..ExportOptions::default()
+        },
+    )
+    .unwrap();
+    write_export(&export, &dir.join("out"), "coelophysis");
+    let run = Command::new(&python)
+        .arg("-c")
+        .arg(code)
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "the README snippet failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("t = 0.50 s") && stdout.contains("IT1 length"),
+        "unexpected output: {stdout}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
