@@ -1,4 +1,4 @@
-//! `paleomech export-mjcf MODEL -o FILE.xml [--meshes DIR]`: writes a scene's model (or an
+//! `paleomech export-mjcf MODEL -o FILE.xml [--meshes DIR] [--poses N]`: writes a scene's model (or an
 //! imported `.osim`) as a MuJoCo MJCF document (`paleomech_mujoco::export_mjcf`), its bone meshes
 //! as STL files (by default in `<stem>_meshes/` beside the document), and prints every
 //! approximation with its measured length error.
@@ -21,6 +21,9 @@ pub struct ExportMjcfArgs {
     /// Folder for the STL meshes (default: `<stem>_meshes` beside the MJCF file).
     #[arg(long = "meshes", value_name = "DIR")]
     pub meshes: Option<PathBuf>,
+    /// Uniform poses (besides the default pose) the approximations are measured at.
+    #[arg(long = "poses", value_name = "N", default_value_t = paleomech_mujoco::export::MEASUREMENT_POSES)]
+    pub poses: usize,
 }
 
 /// Runs `paleomech export-mjcf`.
@@ -48,6 +51,7 @@ pub fn export_mjcf_command(args: &ExportMjcfArgs) -> Result<(), CliError> {
     let reference = mesh_reference(&mesh_dir, &out_dir);
     let options = paleomech_mujoco::ExportOptions {
         mesh_folder: Some(reference.clone()),
+        poses: args.poses,
         ..paleomech_mujoco::ExportOptions::default()
     };
     let export = paleomech_mujoco::export_mjcf(model, &options)

@@ -18,7 +18,7 @@ use crate::stl::body_frame_stl;
 pub const FIT_TOLERANCE: f64 = 1e-12;
 
 /// Poses the approximations are measured at, besides the default pose.
-pub const MEASUREMENT_POSES: usize = 200;
+pub const MEASUREMENT_POSES: usize = 100;
 /// Seed of the measurement poses ([`paleomech_engine::paths::uniform_poses`]).
 pub const MEASUREMENT_SEED: u64 = 20_190_019;
 
