@@ -115,6 +115,8 @@ pub fn export_mjcf(model: &Model, options: &ExportOptions) -> Result<MjcfExport,
     }
     apply_fits(&mut eq.model, &kinematics.equalities, FIT_TOLERANCE);
     eq.approximations.extend(unbalanced_inertias(model));
+    eq.approximations
+        .extend(bound_mass_properties(&mut eq.model));
     let mut assets = Vec::new();
     let mut meshes = Vec::new();
     if let Some(folder) = &options.mesh_folder {
@@ -175,6 +177,48 @@ fn unbalanced_inertias(model: &Model) -> Vec<Approximation> {
             })
         })
         .collect()
+}
+
+/// Smallest mass (kg) MuJoCo is given for a body: it refuses massless moving bodies.
+pub const MIN_MASS: f64 = 1e-6;
+/// Smallest principal moment of inertia (kg·m²) MuJoCo is given: it refuses singular inertias
+/// (a thin rod's zero moment about its axis).
+pub const MIN_INERTIA: f64 = 1e-9;
+
+/// Raises masses below [`MIN_MASS`] to it and adds (ε − λmin)·I to inertias whose smallest
+/// principal moment λmin is below ε = [`MIN_INERTIA`], in `model` (the MuJoCo equivalent);
+/// dynamics only, listed per body.
+fn bound_mass_properties(model: &mut Model) -> Vec<Approximation> {
+    let mut out = Vec::new();
+    for b in &mut model.bodies {
+        let lmin = symmetric_eigenvalues(b.inertia).x;
+        let mut changes = Vec::new();
+        if b.mass < MIN_MASS {
+            changes.push(format!("mass {:.3e} kg raised to {MIN_MASS:e} kg", b.mass));
+            b.mass = MIN_MASS;
+        }
+        if lmin < MIN_INERTIA {
+            changes.push(format!(
+                "smallest principal moment {lmin:.3e} kg·m² raised to {MIN_INERTIA:e} kg·m²"
+            ));
+            b.inertia += glam::DMat3::IDENTITY * (MIN_INERTIA - lmin);
+        }
+        if !changes.is_empty() {
+            out.push(Approximation {
+                layer: 5,
+                element: format!("body '{}' mass properties", b.name),
+                rule: format!(
+                    "{} (MuJoCo refuses massless bodies and singular inertias; dynamics only)",
+                    changes.join(", ")
+                ),
+                muscles: Vec::new(),
+                max_length_error: 0.0,
+                max_moment_arm_error: 0.0,
+                substitutions: Vec::new(),
+            });
+        }
+    }
+    out
 }
 
 /// The comment at the top of the document: provenance, conventions, what is not carried, and

@@ -1,5 +1,5 @@
-//! Live differential test of `export_mjcf` against MuJoCo (issue 19): the ostrich, the human and
-//! the Coelophysis are exported, loaded in MuJoCo (`tests/mujoco/evaluate.py`, the `mujoco`
+//! Live differential test of `export_mjcf` against MuJoCo (issue 19): the ostrich, the human,
+//! the Coelophysis, the minimal study and OpenSim's arm26 are exported, loaded in MuJoCo (`tests/mujoco/evaluate.py`, the `mujoco`
 //! Python package pinned in `.ci/run`), and MuJoCo's tendon lengths (`ten_length`) and moment
 //! arms (r = −∂L/∂q = −`ten_J`, chained through the joint equalities) at the measurement poses
 //! and at 50 more uniform poses are compared with the engine's:
@@ -119,8 +119,7 @@ struct Row {
     approximations: usize,
 }
 
-fn compare(python: &Path, scene: &str) -> Row {
-    let model = load(scene);
+fn compare(python: &Path, scene: &str, model: Model) -> Row {
     let export = export_mjcf(
         &model,
         &ExportOptions {
@@ -129,8 +128,12 @@ fn compare(python: &Path, scene: &str) -> Row {
         },
     )
     .unwrap_or_else(|e| panic!("{scene}: {e}"));
-    let dir = std::env::temp_dir().join(format!("paleomech-mjcf-{}-{scene}", std::process::id()));
-    let xml = write_export(&export, &dir, scene);
+    let dir = std::env::temp_dir().join(format!(
+        "paleomech-mjcf-{}-{}",
+        std::process::id(),
+        scene.replace('/', "_")
+    ));
+    let xml = write_export(&export, &dir, "model");
     let mut poses = export.poses.clone();
     poses.extend(uniform_poses(&model, 50, EXTRA_SEED));
     let mj = mujoco_values(python, &xml, &model, &poses);
@@ -342,10 +345,14 @@ fn exported_scenes_match_mujoco() {
     let Some(python) = mujoco_python() else {
         return;
     };
-    let rows: Vec<Row> = ["coelophysis", "ostrich", "human"]
+    let mut rows: Vec<Row> = ["coelophysis", "ostrich", "human", "examples/minimal_study"]
         .iter()
-        .map(|s| compare(&python, s))
+        .map(|s| compare(&python, s, load(s)))
         .collect();
+    let arm26 = paleomech_osim::import_osim(&repo().join("tests/data/opensim/arm26.osim"))
+        .unwrap()
+        .model;
+    rows.push(compare(&python, "arm26.osim", arm26));
     write_section(&section(&rows));
 }
 
