@@ -189,7 +189,7 @@ pub fn resolved_defaults(model: &Model) -> Vec<f64> {
 enum Drive {
     /// Constant at the default value.
     Fixed,
-    /// s = f(q_c) for free coordinate c (global index), with f given as a closure source.
+    /// s = f(q_c), q_c resolved to a free coordinate (through a coupler when coupled).
     Driven {
         /// The free coordinate at the root (global index).
         coordinate: usize,
@@ -375,16 +375,17 @@ pub fn map_kinematics(model: &Model) -> Result<MjKinematics, MjcfError> {
                 follows: c.name.clone(),
                 fit,
                 carries: format!(
-                    "joint '{}' axis {} = {} of '{}'{}",
+                    "joint '{}' axis {} = {} of {}",
                     joint.name,
                     labels[i],
                     describe(function),
-                    through.as_ref().map_or(c.name.clone(), |g| format!(
-                        "({} of '{}')",
-                        describe(g),
-                        c.name
-                    )),
-                    ""
+                    through
+                        .as_ref()
+                        .map_or(format!("'{}'", c.name), |g| format!(
+                            "({} of '{}')",
+                            describe(g),
+                            c.name
+                        )),
                 ),
                 replaces,
             });

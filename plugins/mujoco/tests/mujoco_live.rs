@@ -8,7 +8,9 @@
 //!   and every body pose, to 1e-9 — the document carries it exactly;
 //! * against the model itself in geodesic wrap mode: to 1e-9 for every muscle no approximation
 //!   touches; for the others the difference is the exporter's measured figure, which MuJoCo
-//!   must reproduce to 1e-9.
+//!   must reproduce to 1e-9;
+//! * MuJoCo's `qpos0` is the default pose, and each `<muscle>` has our Fmax and, through its
+//!   `lengthrange`, our optimal fibre length (L0) and tendon slack length (LT).
 //!
 //! The results rewrite the "MuJoCo" section of docs/validation.md. `PALEOMECH_MUJOCO_PYTHON`
 //! names a Python with `mujoco`; without it the test prints that it skipped, except under
@@ -179,6 +181,36 @@ fn compare(python: &Path, scene: &str, model: Model) -> Row {
         if pm.muscle_coordinates(i).iter().any(|k| fitted.contains(k)) {
             *t = true;
         }
+    }
+    // qpos0 is the default pose; the muscles carry Fmax, ℓo and the tendon slack length.
+    let q0 = paleomech_mujoco::joints::resolved_defaults(&model);
+    for (name, v) in mj["qpos0"].as_object().unwrap() {
+        let k = model.coordinate_index(name).unwrap();
+        assert!(
+            (v.as_f64().unwrap() - q0[k]).abs() <= 1e-15,
+            "{scene}: qpos0 of {name}"
+        );
+    }
+    let actuators = mj["muscles"].as_array().unwrap();
+    assert_eq!(
+        actuators.len(),
+        model.muscles.len(),
+        "{scene}: one <muscle> per muscle"
+    );
+    for (a, m) in actuators.iter().zip(&model.muscles) {
+        assert_eq!(a["name"].as_str().unwrap(), m.name);
+        let close = |x: &Value, y: f64| (x.as_f64().unwrap() - y).abs() <= 1e-12 * y.abs().max(1.0);
+        assert!(close(&a["force"], m.fmax), "{scene}: {} Fmax", m.name);
+        assert!(
+            close(&a["optimal_fibre_length"], m.optimal_fibre_length),
+            "{scene}: {} L0",
+            m.name
+        );
+        assert!(
+            close(&a["tendon_length"], m.tendon_slack_length),
+            "{scene}: {} LT",
+            m.name
+        );
     }
     let mut row = Row {
         name: scene.into(),

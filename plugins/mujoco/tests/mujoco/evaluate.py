@@ -8,7 +8,9 @@ that is `joint1` of a joint equality gets qpos0 + polycoef(u), u = its `joint2` 
 joint's qpos0 (the equality evaluated exactly, as the constraint solver would converge to);
 other joints stay at qpos0. Then mj_kinematics, mj_comPos and mj_tendon.
 
-OUT.json: per pose, per tendon the length (ten_length, m) and the moment arm about every
+OUT.json: qpos0 of every coordinate's joint; per muscle actuator its force and MuJoCo's L0 and
+LT (from `lengthrange` and `range`: L0 = Δlengthrange / Δrange, LT = lengthrange0 − range0·L0);
+per pose, per tendon the length (ten_length, m) and the moment arm about every
 coordinate that has its own independent joint, r = -dL/dq = -(ten_J[dof(q)] + sum over the
 equalities that follow q of ten_J[dof(dependent)] * dpoly/du), and the body poses (xpos, m;
 xmat, row-major) of every body.
@@ -52,7 +54,21 @@ def main():
     free = [n for n in names if n in joint and joint[n] not in dependent]
     tendons = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_TENDON, t) for t in range(m.ntendon)]
     bodies = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(m.nbody)]
-    out = {"tendons": tendons, "coordinates": free, "bodies": bodies, "poses": []}
+    out = {"tendons": tendons, "coordinates": free, "bodies": bodies, "poses": [],
+           "qpos0": {n: float(m.qpos0[m.jnt_qposadr[joint[n]]]) for n in free},
+           "muscles": []}
+    for a in range(m.nu):
+        if m.actuator_dyntype[a] != mujoco.mjtDyn.mjDYN_MUSCLE:
+            continue
+        r0, r1, force = m.actuator_gainprm[a][:3]
+        lr0, lr1 = m.actuator_lengthrange[a]
+        l0 = (lr1 - lr0) / (r1 - r0)
+        out["muscles"].append({
+            "name": mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a),
+            "force": float(force),
+            "optimal_fibre_length": float(l0),
+            "tendon_length": float(lr0 - r0 * l0),
+        })
     for q in spec["poses"]:
         qpos = m.qpos0.copy()
         for n in free:
