@@ -309,8 +309,9 @@ fn shape_layer(model: &Model, qs: &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError
                     }
                 }
                 if let Some((_, mut rule, sub)) = best {
-                    if let Substitution::Shape { shape, .. } = &sub
-                        && sees_side(shape, s.side)
+                    if let Substitution::Shape { side, .. } = &sub
+                        && s.side != WrapSide::All
+                        && *side == WrapSide::All
                     {
                         rule.push_str(", side dropped");
                     }
