@@ -20,6 +20,8 @@ pub enum WrapModeArg {
     Opensim,
     /// Exact shortest paths.
     Geodesic,
+    /// MuJoCo's wrapping (geodesic with MuJoCo's side-site rule).
+    Mujoco,
 }
 
 impl From<WrapModeArg> for WrapMode {
@@ -27,6 +29,7 @@ impl From<WrapModeArg> for WrapMode {
         match m {
             WrapModeArg::Opensim => WrapMode::OpenSim,
             WrapModeArg::Geodesic => WrapMode::Geodesic,
+            WrapModeArg::Mujoco => WrapMode::MuJoCo,
         }
     }
 }
@@ -111,6 +114,7 @@ pub fn moment_arms(args: &MomentArmsArgs) -> Result<(), CliError> {
         match model.wrap_mode {
             WrapMode::OpenSim => "opensim",
             WrapMode::Geodesic => "geodesic",
+            WrapMode::MuJoCo => "mujoco",
         },
         args.out.display(),
         sto.display()

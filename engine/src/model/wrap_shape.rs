@@ -74,6 +74,10 @@ pub enum WrapMode {
     /// Exact shortest paths (geodesics), continuous in the coordinates (default for scenes).
     #[default]
     Geodesic,
+    /// MuJoCo 4.1's tendon wrapping: the geodesic over spheres and infinite cylinders, with
+    /// MuJoCo's side-site rule for a constrained side (a side site far out along the side axis;
+    /// `paleomech export-mjcf` writes it so). Ellipsoids and tori keep their geodesic.
+    MuJoCo,
 }
 
 /// OpenSim's ellipsoid wrapping-plane method.

@@ -100,6 +100,12 @@ pub trait WrapSurface {
     /// The exact shortest path (geodesic) over this shape under the side constraint `side`.
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult;
 
+    /// MuJoCo's wrap of this shape under side `side` (its side-site rule; docs/mujoco.md). MuJoCo
+    /// wraps tendons only over spheres and cylinders; other shapes use their geodesic.
+    fn wrap_mujoco(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
+        self.wrap_geodesic(p1, p2, side)
+    }
+
     /// Whether the wrap of `mode` reads [`WrapContext::previous`] (otherwise the result is a pure
     /// function of the end points, the side, the method and `multi`, and may be reused).
     fn reads_previous(&self, mode: WrapMode) -> bool {
@@ -107,11 +113,13 @@ pub trait WrapSurface {
         false
     }
 
-    /// The wrap of `mode`: [`WrapSurface::wrap_opensim`] or [`WrapSurface::wrap_geodesic`].
+    /// The wrap of `mode`: [`WrapSurface::wrap_opensim`], [`WrapSurface::wrap_geodesic`] or
+    /// [`WrapSurface::wrap_mujoco`].
     fn wrap(&self, mode: WrapMode, p1: DVec3, p2: DVec3, context: &WrapContext) -> WrapResult {
         match mode {
             WrapMode::OpenSim => self.wrap_opensim(p1, p2, context),
             WrapMode::Geodesic => self.wrap_geodesic(p1, p2, context.side),
+            WrapMode::MuJoCo => self.wrap_mujoco(p1, p2, context.side),
         }
     }
 }
@@ -141,6 +149,10 @@ impl WrapSurface for WrapShape {
 
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
         surface(self).wrap_geodesic(p1, p2, side)
+    }
+
+    fn wrap_mujoco(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
+        surface(self).wrap_mujoco(p1, p2, side)
     }
 }
 

@@ -10,7 +10,7 @@ use super::wrap::{
     WrapContext, WrapCylinder, WrapResult, WrapShapeError, WrapSide, WrapStatus, WrapSurface,
     all_finite, check_positive, display_point_count, dsign, opensim_axis_sign, side_direction,
 };
-use super::wrap_circle::{CircleWrapOutcome, wrap_circle_2d};
+use super::wrap_circle::{CircleWrapOutcome, PlanarWrap, wrap_circle_2d, wrap_circle_2d_mujoco};
 
 /// OpenSim's tangency threshold for the spiral refinement, rad (0.1°; the source comment says 1°).
 pub const TANGENCY_THRESHOLD: f64 = 0.1 * std::f64::consts::PI / 180.0;
@@ -481,6 +481,29 @@ pub fn wrap_cylinder_geodesic(
     cyl: &WrapCylinder,
     side: WrapSide,
 ) -> WrapResult {
+    cylinder_taut_string(p1, p2, cyl, side, wrap_circle_2d)
+}
+
+/// MuJoCo's cylinder wrap ([`WrapMode::MuJoCo`](super::wrap::WrapMode)): as
+/// [`wrap_cylinder_geodesic`], with MuJoCo's side-site rule ([`wrap_circle_2d_mujoco`]) for a
+/// ±x or ±y side in the plane of the circle.
+pub fn wrap_cylinder_mujoco(
+    p1: DVec3,
+    p2: DVec3,
+    cyl: &WrapCylinder,
+    side: WrapSide,
+) -> WrapResult {
+    cylinder_taut_string(p1, p2, cyl, side, wrap_circle_2d_mujoco)
+}
+
+/// The cylinder wrap: the planar rule `planar` in the xy projection, lifted to a helix.
+fn cylinder_taut_string(
+    p1: DVec3,
+    p2: DVec3,
+    cyl: &WrapCylinder,
+    side: WrapSide,
+    planar: PlanarWrap,
+) -> WrapResult {
     if !all_finite(&[p1, p2]) || check_cylinder(cyl).is_err() {
         return WrapResult::straight(WrapStatus::NoWrap);
     }
@@ -488,7 +511,7 @@ pub fn wrap_cylinder_geodesic(
     let a = p1.truncate();
     let b = p2.truncate();
     let side2 = side_direction(side).map(|d| d.truncate());
-    match wrap_circle_2d(a, b, radius, side2) {
+    match planar(a, b, radius, side2) {
         CircleWrapOutcome::Inside => WrapResult::straight(WrapStatus::InsideRadius),
         CircleWrapOutcome::NoWrap => WrapResult::straight(WrapStatus::NoWrap),
         CircleWrapOutcome::Wrap(w) => {
@@ -548,6 +571,10 @@ impl WrapSurface for WrapCylinder {
 
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
         wrap_cylinder_geodesic(p1, p2, self, side)
+    }
+
+    fn wrap_mujoco(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
+        wrap_cylinder_mujoco(p1, p2, self, side)
     }
 }
 

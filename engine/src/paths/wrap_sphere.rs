@@ -11,7 +11,7 @@ use super::wrap::{
     WrapSurface, all_finite, check_positive, display_point_count, dsign, opensim_axis_sign,
     side_direction,
 };
-use super::wrap_circle::{CircleWrapOutcome, wrap_circle_2d};
+use super::wrap_circle::{CircleWrapOutcome, PlanarWrap, wrap_circle_2d, wrap_circle_2d_mujoco};
 
 /// Validates a wrap sphere: `radius` (m) must be finite and > 0.
 ///
@@ -64,6 +64,23 @@ pub fn wrap_sphere_geodesic(
     sphere: &WrapSphere,
     side: WrapSide,
 ) -> WrapResult {
+    sphere_taut_string(p1, p2, sphere, side, wrap_circle_2d)
+}
+
+/// MuJoCo's sphere wrap ([`WrapMode::MuJoCo`]): as [`wrap_sphere_geodesic`], in the same plane,
+/// with MuJoCo's side-site rule ([`wrap_circle_2d_mujoco`]) for a constrained side.
+pub fn wrap_sphere_mujoco(p1: DVec3, p2: DVec3, sphere: &WrapSphere, side: WrapSide) -> WrapResult {
+    sphere_taut_string(p1, p2, sphere, side, wrap_circle_2d_mujoco)
+}
+
+/// The sphere wrap in the plane through p1, p2 and the centre with the planar rule `planar`.
+fn sphere_taut_string(
+    p1: DVec3,
+    p2: DVec3,
+    sphere: &WrapSphere,
+    side: WrapSide,
+    planar: PlanarWrap,
+) -> WrapResult {
     let radius = sphere.radius;
     if !all_finite(&[p1, p2]) || check_sphere(sphere).is_err() {
         return WrapResult::straight(WrapStatus::NoWrap);
@@ -85,7 +102,7 @@ pub fn wrap_sphere_geodesic(
     let a = DVec2::new(p1.dot(e1), p1.dot(e2));
     let b = DVec2::new(p2.dot(e1), p2.dot(e2));
     let side2 = side_dir.map(|d| DVec2::new(d.dot(e1), d.dot(e2)));
-    match wrap_circle_2d(a, b, radius, side2) {
+    match planar(a, b, radius, side2) {
         CircleWrapOutcome::Inside => WrapResult::straight(WrapStatus::InsideRadius),
         CircleWrapOutcome::NoWrap => WrapResult::straight(WrapStatus::NoWrap),
         CircleWrapOutcome::Wrap(w) => {
@@ -306,6 +323,10 @@ impl WrapSurface for WrapSphere {
 
     fn wrap_geodesic(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
         wrap_sphere_geodesic(p1, p2, self, side)
+    }
+
+    fn wrap_mujoco(&self, p1: DVec3, p2: DVec3, side: WrapSide) -> WrapResult {
+        wrap_sphere_mujoco(p1, p2, self, side)
     }
 }
 

@@ -107,10 +107,11 @@ pub fn register(engine: &mut Engine, builder: Rc<RefCell<SceneBuilder>>) {
             let mode = match mode {
                 "geodesic" => WrapMode::Geodesic,
                 "opensim" => WrapMode::OpenSim,
+                "mujoco" => WrapMode::MuJoCo,
                 other => {
                     return fail(
                         format!(
-                            "wrap_mode: \"{other}\" is not a mode (use \"geodesic\" or \"opensim\")"
+                            "wrap_mode: \"{other}\" is not a mode (use \"geodesic\", \"opensim\" or \"mujoco\")"
                         ),
                         ctx.call_position(),
                     );

@@ -3,11 +3,13 @@
 //! (docs/mujoco.md §Approximations):
 //!
 //! 0. the wrap mode becomes geodesic (MuJoCo's shortest-path family) when it was OpenSim's;
-//! 1. conditional path points are kept as fixed points when active at the default pose, dropped
+//! 1. then MuJoCo's wrap mode (nothing to do for a model already in it) ([`WrapMode::MuJoCo`]): the geodesic with MuJoCo's side-site
+//!    rule where a side constrains a sphere or a cylinder;
+//! 2. conditional path points are kept as fixed points when active at the default pose, dropped
 //!    otherwise; moving path points are fixed where they are at the default pose;
-//! 2. ellipsoids become the sphere or axis-aligned cylinder (of the four candidates) with the
+//! 3. ellipsoids become the sphere or axis-aligned cylinder (of the four candidates) with the
 //!    least length error; tori are dropped (MuJoCo wraps only spheres and cylinders);
-//! 3. a wrap whose range spans several segments is pinned to the segment it wraps at the default
+//! 4. a wrap whose range spans several segments is pinned to the segment it wraps at the default
 //!    pose (else the one it wraps most often, else the first); where two wraps share a segment,
 //!    MuJoCo cannot place two geoms between the same sites and the later one is dropped.
 //!
@@ -31,7 +33,7 @@ const CONDITIONAL_TOLERANCE: f64 = 1e-5;
 /// One documented approximation of one element, with its measured effect.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Approximation {
-    /// Layer (0–3, see the module documentation).
+    /// Layer (0–4 paths, 5 joint equalities, 6 mass properties; see the module documentation).
     pub layer: usize,
     /// The element, e.g. `wrap surface 'R_IFE_hip' (ellipsoid 0.09 × 0.06 × 0.06 m)`.
     pub element: String,
@@ -51,7 +53,7 @@ pub struct Approximation {
 #[derive(Debug, Clone)]
 pub struct Equivalent {
     /// The model MuJoCo computes: sphere and cylinder wraps only, one wrap per segment, fixed
-    /// points, geodesic wrap mode.
+    /// points, MuJoCo's wrap mode.
     pub model: Model,
     /// Every approximation, layer by layer.
     pub approximations: Vec<Approximation>,
@@ -67,7 +69,7 @@ pub fn mujoco_equivalent(model: &Model, poses: usize, seed: u64) -> Result<Equiv
     let mut approximations = Vec::new();
     let mut current = model.clone();
     // Layer 0: the wrap mode.
-    if model.wrap_mode != WrapMode::Geodesic && model.muscles.iter().any(|m| !m.wraps.is_empty()) {
+    if model.wrap_mode == WrapMode::OpenSim && model.muscles.iter().any(|m| !m.wraps.is_empty()) {
         current.wrap_mode = WrapMode::Geodesic;
         let muscles: Vec<usize> = (0..model.muscles.len())
             .filter(|&i| !model.muscles[i].wraps.is_empty())
@@ -84,7 +86,37 @@ pub fn mujoco_equivalent(model: &Model, poses: usize, seed: u64) -> Result<Equiv
             substitutions: Vec::new(),
         });
     }
-    current.wrap_mode = WrapMode::Geodesic;
+    if current.wrap_mode == WrapMode::OpenSim {
+        current.wrap_mode = WrapMode::Geodesic;
+    }
+    // Layer 1: MuJoCo's side-site rule where a side constrains a sphere or cylinder.
+    let sided: Vec<usize> = (0..model.muscles.len())
+        .filter(|&i| {
+            model.muscles[i].wraps.iter().any(|w| {
+                model
+                    .wrap_surfaces
+                    .iter()
+                    .any(|s| s.name == w.surface && s.active && sees_side(&s.shape, s.side))
+            })
+        })
+        .collect();
+    let mut mujoco = current.clone();
+    mujoco.wrap_mode = WrapMode::MuJoCo;
+    if !sided.is_empty() && current.wrap_mode != WrapMode::MuJoCo {
+        let (dl, dr) = compare(&current, &mujoco, &sided, &qs)?;
+        approximations.push(Approximation {
+            layer: 1,
+            element: "wrap sides (OpenSim quadrants) on spheres and cylinders".into(),
+            rule: "MuJoCo's side-site rule (a side site far out along the side axis) instead of \
+                   the geodesic side rule (docs/mujoco.md)"
+                .into(),
+            muscles: names(model, &sided),
+            max_length_error: dl,
+            max_moment_arm_error: dr,
+            substitutions: Vec::new(),
+        });
+    }
+    current = mujoco;
     let layers: [Layer; 3] = [point_layer, shape_layer, segment_layer];
     for (k, layer) in layers.iter().enumerate() {
         let pending = layer(&current, &qs)?;
@@ -98,7 +130,7 @@ pub fn mujoco_equivalent(model: &Model, poses: usize, seed: u64) -> Result<Equiv
             let (dl, dr) = compare(&current, &alone, &p.muscles, &qs)?;
             all.extend(p.substitutions.iter().cloned());
             approximations.push(Approximation {
-                layer: k + 1,
+                layer: k + 2,
                 element: p.element,
                 rule: p.rule,
                 muscles: names(&current, &p.muscles),
@@ -174,7 +206,7 @@ fn names(model: &Model, which: &[usize]) -> Vec<String> {
         .collect()
 }
 
-/// Layer 1: conditional and moving path points.
+/// Layer 2: conditional and moving path points.
 fn point_layer(model: &Model, _qs: &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError> {
     let q0 = resolved_defaults(model);
     let value = |name: &str| model.coordinate_index(name).map(|k| q0[k]);
@@ -258,7 +290,7 @@ fn users(model: &Model, name: &str) -> Vec<(usize, usize)> {
     out
 }
 
-/// Layer 2: ellipsoids and tori.
+/// Layer 3: ellipsoids and tori.
 fn shape_layer(model: &Model, qs: &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError> {
     let mut out = Vec::new();
     for s in &model.wrap_surfaces {
@@ -269,23 +301,7 @@ fn shape_layer(model: &Model, qs: &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError
         let mut muscles: Vec<usize> = used.iter().map(|u| u.0).collect();
         muscles.dedup();
         match s.shape {
-            WrapShape::Sphere(_) | WrapShape::Cylinder(_) => {
-                if sees_side(&s.shape, s.side) {
-                    out.push(Pending {
-                        element: format!("wrap surface '{}' side {}", s.name, side_text(s.side)),
-                        rule: "side dropped (shortest wrap): MuJoCo's side-site rule is not the \
-                               engine's geodesic side rule (docs/mujoco.md)"
-                            .into(),
-                        muscles,
-                        substitutions: vec![Substitution::Shape {
-                            surface: s.name.clone(),
-                            shape: s.shape,
-                            offset: s.offset,
-                            side: WrapSide::All,
-                        }],
-                    });
-                }
-            }
+            WrapShape::Sphere(_) | WrapShape::Cylinder(_) => {}
             WrapShape::Torus(t) => out.push(Pending {
                 element: format!(
                     "wrap surface '{}' (torus, ring {:.4} m, tube {:.4} m)",
@@ -308,13 +324,7 @@ fn shape_layer(model: &Model, qs: &[Vec<f64>]) -> Result<Vec<Pending>, MjcfError
                         best = Some((dl, rule, sub));
                     }
                 }
-                if let Some((_, mut rule, sub)) = best {
-                    if let Substitution::Shape { side, .. } = &sub
-                        && s.side != WrapSide::All
-                        && *side == WrapSide::All
-                    {
-                        rule.push_str(", side dropped");
-                    }
+                if let Some((_, rule, sub)) = best {
                     out.push(Pending {
                         element: format!(
                             "wrap surface '{}' (ellipsoid {:.4} × {:.4} × {:.4} m)",
@@ -351,7 +361,7 @@ fn ellipsoid_candidates(
                 radius: (r.x + r.y + r.z) / 3.0,
             }),
             offset,
-            side: WrapSide::All,
+            side,
         },
     )];
     let half = std::f64::consts::FRAC_PI_2;
@@ -383,7 +393,7 @@ fn ellipsoid_candidates(
                 surface: name.into(),
                 shape: WrapShape::Cylinder(WrapCylinder { radius, length }),
                 offset: new_offset,
-                side: unseen(rotate_side(side, to_axis)),
+                side: rotate_side(side, to_axis),
             },
         ));
     }
@@ -397,23 +407,6 @@ pub fn sees_side(shape: &WrapShape, side: WrapSide) -> bool {
         WrapSide::All => false,
         WrapSide::Constrained { axis, .. } => {
             !(matches!(shape, WrapShape::Cylinder(_)) && axis == Axis::Z)
-        }
-    }
-}
-
-/// A cylinder side MuJoCo can carry: only one along the cylinder's own axis (no effect).
-fn unseen(side: WrapSide) -> WrapSide {
-    match side {
-        WrapSide::Constrained { axis: Axis::Z, .. } => side,
-        _ => WrapSide::All,
-    }
-}
-
-fn side_text(side: WrapSide) -> String {
-    match side {
-        WrapSide::All => "all".into(),
-        WrapSide::Constrained { axis, sign } => {
-            format!("{}{:?}", if sign < 0 { "-" } else { "+" }, axis).to_lowercase()
         }
     }
 }
@@ -436,7 +429,7 @@ fn rotate_side(side: WrapSide, r: DMat3) -> WrapSide {
     }
 }
 
-/// Layer 3: every wrap on one segment, at most one wrap per segment; inactive surfaces removed.
+/// Layer 4: every wrap on one segment, at most one wrap per segment; inactive surfaces removed.
 /// A wrap whose range spans several segments goes to the free segment (one no earlier wrap of
 /// the muscle took) that changes the muscle's length least at the poses; with none free it is
 /// dropped.

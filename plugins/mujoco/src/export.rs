@@ -95,7 +95,7 @@ pub fn export_mjcf(model: &Model, options: &ExportOptions) -> Result<MjcfExport,
             (f64::NAN, f64::NAN)
         };
         eq.approximations.push(Approximation {
-            layer: 4,
+            layer: 5,
             element: e.carries.clone(),
             rule: format!(
                 "quartic joint equality '{}' (largest joint-value error {:.3e} rad or m{})",
@@ -163,7 +163,7 @@ fn unbalanced_inertias(model: &Model) -> Vec<Approximation> {
         .filter_map(|b| {
             let l = symmetric_eigenvalues(b.inertia);
             (l.x + l.y < l.z * (1.0 - 1e-12)).then(|| Approximation {
-                layer: 5,
+                layer: 6,
                 element: format!(
                     "body '{}' inertia (principal moments {:.4e}, {:.4e}, {:.4e} kg·m²)",
                     b.name, l.x, l.y, l.z
@@ -205,7 +205,7 @@ fn bound_mass_properties(model: &mut Model) -> Vec<Approximation> {
         }
         if !changes.is_empty() {
             out.push(Approximation {
-                layer: 5,
+                layer: 6,
                 element: format!("body '{}' mass properties", b.name),
                 rule: format!(
                     "{} (MuJoCo refuses massless bodies and singular inertias; dynamics only)",

@@ -1,16 +1,23 @@
 //! Writes the MJCF document of a MuJoCo-equivalent model ([`crate::approximate`]) with its
 //! kinematics ([`crate::joints`]): bodies with inertias, hinge and slide joints, mesh geoms, wrap
-//! geoms, path-point sites, spatial tendons, joint equalities and `<muscle>`
+//! geoms with side sites, path-point sites, spatial tendons, joint equalities and `<muscle>`
 //! actuators. Numbers are written with Rust's shortest round-trip formatting, so MuJoCo reads
 //! back the same f64 values.
 
 use std::fmt::Write as _;
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
-use paleomech_engine::model::{GROUND, Model, WrapShape};
+use paleomech_engine::model::{GROUND, Model, WrapShape, WrapSide};
+
+use crate::approximate::sees_side;
 
 use crate::joints::{MjJointKind, MjKinematics};
 use crate::substitution::span;
+
+/// Distance of a side site from its wrap geom's centre, in geom radii: far out along the side
+/// axis, where MuJoCo's side-site rule is the one
+/// [`WrapMode::MuJoCo`](paleomech_engine::model::WrapMode::MuJoCo) computes.
+pub const SIDE_SITE_DISTANCE: f64 = 1000.0;
 
 /// Muscle operating range in optimal fibre lengths (MuJoCo's default `range` of `<muscle>`).
 pub const MUSCLE_RANGE: [f64; 2] = [0.75, 1.05];
@@ -39,6 +46,25 @@ fn vec3(v: DVec3) -> String {
 fn quat(m: DMat3) -> String {
     let q = DQuat::from_mat3(&m).normalize();
     format!("{} {} {} {}", num(q.w), num(q.x), num(q.y), num(q.z))
+}
+
+/// Side-site name of wrap surface `surface`.
+pub fn side_site_name(surface: &str) -> String {
+    format!("{surface}-side")
+}
+
+/// The side direction (wrap frame) of a side MuJoCo sees, `None` for none (or a cylinder's
+/// own axis, which neither MuJoCo nor the engine uses).
+fn side_vector(shape: &WrapShape, side: WrapSide) -> Option<DVec3> {
+    let WrapSide::Constrained { axis, sign } = side else {
+        return None;
+    };
+    if !sees_side(shape, side) {
+        return None;
+    }
+    let mut d = DVec3::ZERO;
+    d[axis.index()] = f64::from(sign);
+    Some(d)
 }
 
 /// XML attribute text with `&`, `<`, `>`, `"` escaped.
@@ -177,8 +203,7 @@ fn used(model: &Model, name: &str) -> bool {
         .any(|m| m.wraps.iter().any(|w| w.surface == name))
 }
 
-/// Wrap geoms fixed on body `body` (no side sites: the equivalent model has no side MuJoCo
-/// would see, see [`crate::approximate`]).
+/// Wrap geoms fixed on body `body`, each with its side site when it has a side MuJoCo sees.
 fn write_wraps(s: &mut String, model: &Model, body: &str, pad: &str) {
     for w in model
         .wrap_surfaces
@@ -186,11 +211,12 @@ fn write_wraps(s: &mut String, model: &Model, body: &str, pad: &str) {
         .filter(|w| w.body == body && w.active && used(model, &w.name))
     {
         let x: DAffine3 = w.offset.to_affine();
-        let (kind, size) = match w.shape {
-            WrapShape::Sphere(sp) => ("sphere", num(sp.radius)),
+        let (kind, size, radius) = match w.shape {
+            WrapShape::Sphere(sp) => ("sphere", num(sp.radius), sp.radius),
             WrapShape::Cylinder(c) => (
                 "cylinder",
                 format!("{} {}", num(c.radius), num(c.length / 2.0)),
+                c.radius,
             ),
             // The equivalent model holds only spheres and cylinders.
             WrapShape::Ellipsoid(_) | WrapShape::Torus(_) => continue,
@@ -202,6 +228,14 @@ fn write_wraps(s: &mut String, model: &Model, body: &str, pad: &str) {
             vec3(x.translation),
             quat(x.matrix3)
         );
+        if let Some(d) = side_vector(&w.shape, w.side) {
+            let _ = writeln!(
+                s,
+                "{pad}  <site name=\"{}\" pos=\"{}\"/>",
+                escape(&side_site_name(&w.name)),
+                vec3(x.transform_point3(d * (SIDE_SITE_DISTANCE * radius)))
+            );
+        }
     }
 }
 
@@ -219,8 +253,8 @@ fn write_sites(s: &mut String, model: &Model, body: &str, pad: &str) {
     }
 }
 
-/// One spatial tendon per muscle: its sites in order, each wrap geom between the sites of its
-/// segment.
+/// One spatial tendon per muscle: its sites in order, each wrap geom (with its side site) between
+/// the sites of its segment.
 fn write_tendons(s: &mut String, model: &Model) {
     if model.muscles.is_empty() {
         return;
@@ -246,7 +280,10 @@ fn write_tendons(s: &mut String, model: &Model) {
                 let Some(surface) = model.wrap_surfaces.iter().find(|x| x.name == w.surface) else {
                     continue;
                 };
-                let _ = writeln!(s, "      <geom geom=\"{}\"/>", escape(&surface.name));
+                let side = side_vector(&surface.shape, surface.side).map_or(String::new(), |_| {
+                    format!(" sidesite=\"{}\"", escape(&side_site_name(&surface.name)))
+                });
+                let _ = writeln!(s, "      <geom geom=\"{}\"{side}/>", escape(&surface.name));
             }
         }
         s.push_str("    </spatial>\n");

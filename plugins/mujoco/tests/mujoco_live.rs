@@ -140,9 +140,13 @@ fn compare(python: &Path, scene: &str, model: Model) -> Row {
     poses.extend(uniform_poses(&model, 50, EXTRA_SEED));
     let mj = mujoco_values(python, &xml, &model, &poses);
     let eqv = values(&export.equivalent, &poses).unwrap();
-    let mut geodesic = model.clone();
-    geodesic.wrap_mode = WrapMode::Geodesic;
-    let ours = values(&geodesic, &poses).unwrap();
+    // The model as a scene computes it, OpenSim mode read as geodesic (the same algorithm
+    // family as MuJoCo's; the OpenSim difference is the exporter's layer 0).
+    let mut reference = model.clone();
+    if reference.wrap_mode == WrapMode::OpenSim {
+        reference.wrap_mode = WrapMode::Geodesic;
+    }
+    let ours = values(&reference, &poses).unwrap();
     let tendons: Vec<&str> = mj["tendons"]
         .as_array()
         .unwrap()
@@ -164,7 +168,7 @@ fn compare(python: &Path, scene: &str, model: Model) -> Row {
     for a in export
         .approximations
         .iter()
-        .filter(|a| (1..=3).contains(&a.layer))
+        .filter(|a| (1..=4).contains(&a.layer))
     {
         for m in &a.muscles {
             touched[model.muscles.iter().position(|x| &x.name == m).unwrap()] = true;
@@ -319,7 +323,8 @@ fn section(rows: &[Row]) -> String {
          joints are set from `eq_data`, and their Jacobian columns added times the polynomial's\n\
          slope) are compared with the engine's at the default pose, the exporter's 50 measurement\n\
          poses and 50 further uniform poses. \"Equivalent\" is the model the exporter says MuJoCo\n\
-         computes (docs/mujoco.md); \"model\" is the scene's own model in geodesic wrap mode.\n\n",
+         computes (docs/mujoco.md); \"model\" is the scene's own model (an OpenSim-mode model read in\n\
+         geodesic mode, the algorithm family MuJoCo uses).\n\n",
     );
     s.push_str("| model | poses | tendons | coordinates | MuJoCo vs equivalent: max \\|ΔL\\| (m), \\|Δr\\| (m) | body poses | muscles carried exactly | MuJoCo vs model, those muscles: \\|ΔL\\|, \\|Δr\\| | approximations |\n|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
@@ -385,6 +390,18 @@ fn exported_scenes_match_mujoco() {
         .unwrap()
         .model;
     rows.push(compare(&python, "arm26.osim", arm26));
+    // The Coelophysis in `wrap_mode("mujoco")`: nothing left to approximate but segment pins.
+    let mut coelophysis = load("coelophysis");
+    coelophysis.wrap_mode = WrapMode::MuJoCo;
+    let row = compare(&python, "coelophysis, wrap_mode(\"mujoco\")", coelophysis);
+    assert_eq!(row.exact_muscles + row.approximated.len(), 33);
+    assert!(
+        row.approximated
+            .values()
+            .all(|e| e[0] <= EXACT && e[1] <= EXACT),
+        "in MuJoCo's wrap mode the Coelophysis is carried exactly"
+    );
+    rows.push(row);
     write_section(&section(&rows));
 }
 
