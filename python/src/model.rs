@@ -253,12 +253,14 @@ impl Model {
         self.inner.source
     }
 
-    /// "opensim" (OpenSim 4.6's wrapping algorithms) or "geodesic" (exact shortest paths).
+    /// "opensim" (OpenSim 4.6's wrapping algorithms), "geodesic" (exact shortest paths) or
+    /// "mujoco" (MuJoCo's side-site rule for sphere and cylinder wraps).
     #[getter]
     fn wrap_mode(&self) -> &'static str {
         match self.inner.model.wrap_mode {
             WrapMode::OpenSim => "opensim",
             WrapMode::Geodesic => "geodesic",
+            WrapMode::MuJoCo => "mujoco",
         }
     }
 
