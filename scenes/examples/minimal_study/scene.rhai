@@ -2,7 +2,7 @@
 // (femur, tibia, pes), three muscles, a wrap sphere at the hip, one posture, one strength
 // variant. Quoted in the README; `paleomech run scenes/examples/minimal_study` runs it.
 model("minimal_study");
-wrap_mode("geodesic");                       // exact shortest paths; "opensim" reproduces OpenSim 4.6
+wrap_mode("geodesic");                       // exact shortest paths; "opensim" reproduces OpenSim 4.6, "mujoco" MuJoCo 4.1
 
 let pelvis = body("pelvis", #{ mass: 10.0, com: [0.05, 0.0, 0.0], inertia: [0.1, 0.2, 0.2, 0.0, 0.0, 0.0] });
 let femur  = body("femur",  #{ mass: 0.8, com: [0.0, -0.1, 0.0], inertia: [0.003, 0.0003, 0.003, 0.0, 0.0, 0.0] });
