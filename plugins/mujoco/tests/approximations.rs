@@ -3,6 +3,8 @@
 //! approximation carries a finite measured figure; and the measured tables of
 //! docs/mujoco.md ("Measured approximations of the shipped scenes") are regenerated.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -178,24 +180,11 @@ fn shipped_scenes_export_and_the_measured_tables_are_regenerated() {
         }
         doc.push('\n');
     }
-    let path = repo().join("docs/mujoco.md");
-    let old = std::fs::read_to_string(&path).unwrap_or_default();
-    const HEADING: &str = "## Measured approximations of the shipped scenes";
-    let (head, rest) = match old.find(HEADING) {
-        Some(i) => {
-            let tail = &old[i + HEADING.len()..];
-            let rest = tail
-                .find("\n## ")
-                .map_or(String::new(), |e| tail[e..].to_string());
-            (old[..i].trim_end().to_string(), rest)
-        }
-        None => (old.trim_end().to_string(), String::new()),
-    };
-    std::fs::write(
-        &path,
-        format!("{head}\n\n{}{rest}", doc.trim_end().to_string() + "\n"),
-    )
-    .unwrap();
+    common::replace_section(
+        &repo().join("docs/mujoco.md"),
+        "## Measured approximations of the shipped scenes",
+        &doc,
+    );
 }
 
 #[test]

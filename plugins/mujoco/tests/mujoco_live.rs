@@ -16,6 +16,8 @@
 //! names a Python with `mujoco`; without it the test prints that it skipped, except under
 //! `CI=true`, where it fails.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -357,24 +359,11 @@ fn section(rows: &[Row]) -> String {
 
 /// Replaces (or appends) the MuJoCo section of docs/validation.md.
 fn write_section(text: &str) {
-    let out = repo().join("docs/validation.md");
-    let old = std::fs::read_to_string(&out).unwrap_or_default();
-    const HEADING: &str = "## MuJoCo 4.1.0 (export-mjcf)";
-    let (head, rest) = match old.find(HEADING) {
-        Some(i) => {
-            let tail = &old[i + HEADING.len()..];
-            let rest = tail
-                .find("\n## ")
-                .map_or(String::new(), |e| tail[e..].to_string());
-            (old[..i].trim_end().to_string(), rest)
-        }
-        None => (old.trim_end().to_string(), String::new()),
-    };
-    std::fs::write(
-        &out,
-        format!("{head}\n\n{}{rest}", text.trim_end().to_string() + "\n"),
-    )
-    .unwrap();
+    common::replace_section(
+        &repo().join("docs/validation.md"),
+        "## MuJoCo 4.1.0 (export-mjcf)",
+        text,
+    );
 }
 
 #[test]
