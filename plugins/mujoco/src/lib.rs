@@ -11,6 +11,7 @@
 pub mod approximate;
 pub mod error;
 pub mod export;
+pub mod import;
 pub mod joints;
 pub mod mjcf;
 pub mod polyfit;
@@ -20,3 +21,4 @@ pub mod substitution;
 pub use approximate::{Approximation, Equivalent, mujoco_equivalent};
 pub use error::MjcfError;
 pub use export::{ExportOptions, MeshFile, MjcfExport, export_mjcf};
+pub use import::{MjcfImport, MjcfImportError, import_mjcf, import_mjcf_str};

@@ -320,14 +320,22 @@ fn write_actuators(s: &mut String, model: &Model, kin: &MjKinematics) {
             .any(|b| b.joints.iter().any(|j| j.name == c))
     };
     for a in model.actuators.iter().filter(|a| has_joint(&a.coordinate)) {
+        // OpenSim's unbounded controls (±inf) are MuJoCo's ctrllimited="false".
+        let limits = if a.min_control.is_finite() && a.max_control.is_finite() {
+            format!(
+                "ctrllimited=\"true\" ctrlrange=\"{} {}\"",
+                num(a.min_control),
+                num(a.max_control)
+            )
+        } else {
+            "ctrllimited=\"false\"".to_string()
+        };
         let _ = writeln!(
             s,
-            "    <motor name=\"{}\" joint=\"{}\" gear=\"{}\" ctrllimited=\"true\" ctrlrange=\"{} {}\"/>",
+            "    <motor name=\"{}\" joint=\"{}\" gear=\"{}\" {limits}/>",
             escape(&a.name),
             escape(&a.coordinate),
             num(a.optimal_force),
-            num(a.min_control),
-            num(a.max_control)
         );
     }
     s.push_str("  </actuator>\n");

@@ -18,6 +18,8 @@
 
 mod common;
 
+use common::{mujoco_python, mujoco_values, repo};
+
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -30,34 +32,12 @@ use paleomech_engine::scene::load_scene_with;
 use paleomech_mujoco::approximate::values;
 use paleomech_mujoco::{ExportOptions, MjcfExport, export_mjcf};
 use paleomech_osim::OsimSceneIo;
-use serde_json::{Value, json};
+use serde_json::Value;
 
 /// Lengths (m), moment arms (m) and body poses where the geometry is carried exactly.
 const EXACT: f64 = 1e-9;
 /// Seed of the 50 extra poses (not those the exporter measured at).
 const EXTRA_SEED: u64 = 19_042;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The Python to run MuJoCo with, or `None` (skip) outside CI.
-fn mujoco_python() -> Option<PathBuf> {
-    match std::env::var("PALEOMECH_MUJOCO_PYTHON") {
-        Ok(p) => Some(PathBuf::from(p)),
-        Err(_) if std::env::var("CI").is_ok_and(|v| v == "true") => {
-            panic!(
-                "CI=true but PALEOMECH_MUJOCO_PYTHON is not set (.ci/run sets it to the pinned mujoco venv)"
-            )
-        }
-        Err(_) => {
-            println!(
-                "skipped: set PALEOMECH_MUJOCO_PYTHON to a Python with mujoco==4.1.0 (see .ci/run)"
-            );
-            None
-        }
-    }
-}
 
 fn load(scene: &str) -> Model {
     let io: Rc<dyn paleomech_engine::scene::SceneIo> = Rc::new(OsimSceneIo);
@@ -77,34 +57,6 @@ fn write_export(export: &MjcfExport, dir: &Path, name: &str) -> PathBuf {
     let xml = dir.join(format!("{name}.xml"));
     std::fs::write(&xml, &export.xml).unwrap();
     xml
-}
-
-/// MuJoCo's numbers at `poses` (see tests/mujoco/evaluate.py).
-fn mujoco_values(python: &Path, xml: &Path, model: &Model, poses: &[Vec<f64>]) -> Value {
-    let dir = xml.parent().unwrap();
-    let input = dir.join("poses.json");
-    let output = dir.join("mujoco.json");
-    let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
-    std::fs::write(
-        &input,
-        json!({"coordinates": names, "poses": poses}).to_string(),
-    )
-    .unwrap();
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/mujoco/evaluate.py");
-    let run = Command::new(python)
-        .arg(&script)
-        .arg(xml)
-        .arg(&input)
-        .arg(&output)
-        .output()
-        .expect("run the MuJoCo evaluator");
-    assert!(
-        run.status.success(),
-        "MuJoCo failed on {}: {}",
-        xml.display(),
-        String::from_utf8_lossy(&run.stderr)
-    );
-    serde_json::from_slice(&std::fs::read(&output).unwrap()).unwrap()
 }
 
 /// One model's comparison.
