@@ -4,5 +4,8 @@
 //! This crate is the command-line tool and a thin facade over [`paleomech_engine`].
 
 pub mod cli;
+pub mod scene_io;
+
+pub use scene_io::FileIo;
 
 pub use paleomech_engine as engine;

@@ -53,7 +53,7 @@ pub(crate) fn load_scene(path: &Path) -> PyResult<paleomech_engine::scene::Scene
             path.display()
         )));
     }
-    let io: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
+    let io: Rc<dyn SceneIo> = Rc::new(paleomech::FileIo);
     paleomech_engine::scene::load_scene_with(path, Some(io))
         .map_err(|e| SceneError::new_err(e.to_string().trim_end().to_string()))
 }

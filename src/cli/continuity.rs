@@ -19,7 +19,7 @@ const PLOTTED: usize = 6;
 /// Arguments of `paleomech continuity`.
 #[derive(Debug, Args)]
 pub struct ContinuityArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub model: PathBuf,
     /// Coordinates to sweep (comma-separated; default: every unlocked coordinate not set by a
     /// coupler).

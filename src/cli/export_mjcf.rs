@@ -13,7 +13,7 @@ use super::{CliError, write_atomically};
 /// Arguments of `paleomech export-mjcf`.
 #[derive(Debug, Args)]
 pub struct ExportMjcfArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub scene: PathBuf,
     /// The MJCF file to write.
     #[arg(short = 'o', long = "out", value_name = "FILE.xml")]

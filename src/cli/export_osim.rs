@@ -14,7 +14,7 @@ use super::{CliError, write_atomically};
 /// Arguments of `paleomech export-osim`.
 #[derive(Debug, Args)]
 pub struct ExportOsimArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub scene: PathBuf,
     /// The .osim file to write.
     #[arg(short = 'o', long = "out", value_name = "FILE.osim")]

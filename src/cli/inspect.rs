@@ -5,7 +5,7 @@ use std::path::Path;
 
 use paleomech_engine::model::{CoordinateKind, Model};
 
-use super::{CliError, is_osim, load_model_source};
+use super::{CliError, is_mjcf, is_osim, load_model_source};
 
 pub fn inspect(path: &Path) -> Result<(), CliError> {
     if is_osim(path) {
@@ -13,6 +13,16 @@ pub fn inspect(path: &Path) -> Result<(), CliError> {
             paleomech_osim::import_osim(path).map_err(|e| CliError::user(e.to_string()))?;
         print!("{}", describe(&report.model));
         print!("\n{}", paleomech_osim::describe_import(&report));
+        return Ok(());
+    }
+    if is_mjcf(path) {
+        let imported =
+            paleomech_mujoco::import_mjcf(path).map_err(|e| CliError::user(e.to_string()))?;
+        print!("{}", describe(&imported.model));
+        println!("\nnot imported or changed ({}):", imported.warnings.len());
+        for w in &imported.warnings {
+            println!("  {w}");
+        }
         return Ok(());
     }
     let loaded = load_model_source(path)?;

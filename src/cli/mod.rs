@@ -26,7 +26,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-pub use model_source::{LoadedModel, ModelSource, is_osim, load_model_source};
+pub use model_source::{LoadedModel, ModelSource, is_mjcf, is_osim, load_model_source};
 pub use output::write_atomically;
 
 /// How a command failed.
@@ -59,7 +59,7 @@ pub struct Cli {
 pub enum Command {
     /// Run a scene's analyses (default: the Coelophysis study in scenes/coelophysis).
     Run {
-        /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+        /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
         scene: Option<PathBuf>,
         /// Output folder (default: out/<scene name>).
         #[arg(long)]
@@ -84,8 +84,8 @@ pub enum Command {
     },
     /// Print a model: bodies, joints, coordinates with ranges, masses, wrap surfaces, muscles.
     Inspect {
-        /// A scene folder, a .rhai file or an OpenSim .osim model (then also lists the elements
-        /// that were not imported).
+        /// A scene folder, a .rhai file, an OpenSim .osim model or an MJCF .xml model (then also
+        /// lists the elements that were not imported).
         model: PathBuf,
     },
     /// Fit a sphere, cylinder, plane or ellipsoid to (a region of) a mesh's vertices.
@@ -198,8 +198,7 @@ pub(crate) fn load_scene(
             path.display()
         )));
     }
-    let io: std::rc::Rc<dyn paleomech_engine::scene::SceneIo> =
-        std::rc::Rc::new(paleomech_osim::OsimSceneIo);
+    let io: std::rc::Rc<dyn paleomech_engine::scene::SceneIo> = std::rc::Rc::new(crate::FileIo);
     paleomech_engine::scene::load_scene_with(path, Some(io))
         .map_err(|e| CliError::User(miette::Report::new(e)))
 }

@@ -1,7 +1,8 @@
 //! One loader for every command that takes a model: a scene folder (with `scene.rhai`), a `.rhai`
-//! scene script, or an OpenSim `.osim` model. A thin dispatcher: scenes go through the scene
-//! loader, `.osim` files through the OpenSim importer; both end as a [`Scene`] so that commands
-//! treat them alike. An `.osim` model has no study (`scene.study` is `None`).
+//! scene script, an OpenSim `.osim` model or an MJCF (MuJoCo) `.xml` model. A thin dispatcher:
+//! scenes go through the scene loader, `.osim` files through the OpenSim importer, `.xml` files
+//! through the MJCF importer; all end as a [`Scene`] so that commands treat them alike. An
+//! imported model has no study (`scene.study` is `None`).
 
 use std::path::{Path, PathBuf};
 
@@ -16,6 +17,8 @@ pub enum ModelSource {
     Scene,
     /// An OpenSim `.osim` model (imported with OpenSim wrap mode).
     Osim,
+    /// An MJCF `.xml` model (imported with MuJoCo wrap mode).
+    Mjcf,
 }
 
 /// A model ready for a command: the scene (for an `.osim`, one without a study, whose `dir` is
@@ -42,6 +45,11 @@ impl LoadedModel {
                      write a scene that imports it (`import_osim(\"…\")`) and declares a study",
                     self.scene.file.display()
                 ),
+                ModelSource::Mjcf => format!(
+                    "{}: an MJCF model has no study, and `{command}` needs one; write a scene \
+                     that imports it (`import_mjcf(\"…\")`) and declares a study",
+                    self.scene.file.display()
+                ),
                 ModelSource::Scene => format!(
                     "scene {} ({}) declares no study, and `{command}` needs one",
                     self.scene.name,
@@ -55,7 +63,7 @@ impl LoadedModel {
 /// The default output folder of `command`: `out/<scene folder>/<command>`, or
 /// `out/<file stem>/<command>` for an `.osim` model.
 pub fn default_out(scene: &Scene, command: &str) -> PathBuf {
-    let named = if is_osim(&scene.file) {
+    let named = if is_osim(&scene.file) || is_mjcf(&scene.file) {
         scene.file.file_stem()
     } else {
         scene.dir.file_name()
@@ -72,31 +80,52 @@ pub fn is_osim(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("osim"))
 }
 
-/// Loads a scene folder, a `.rhai` file or an `.osim` model. Import errors name the file, line and
+/// True when `path` names an MJCF model (extension `.xml`, any case).
+pub fn is_mjcf(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+}
+
+/// Loads a scene folder, a `.rhai` file, an `.osim` model or an MJCF `.xml` model. Import errors name the file, line and
 /// element; elements the importer could not understand are printed as warnings on stderr
 /// (`paleomech inspect FILE.osim` lists everything that was not imported).
 pub fn load_model_source(path: &Path) -> Result<LoadedModel, CliError> {
-    if !is_osim(path) {
+    let source = if is_osim(path) {
+        ModelSource::Osim
+    } else if is_mjcf(path) {
+        ModelSource::Mjcf
+    } else {
         return Ok(LoadedModel {
             scene: load_scene(path)?,
             source: ModelSource::Scene,
         });
-    }
+    };
     if !path.is_file() {
         return Err(CliError::user(format!(
-            "{} does not exist; give a scene folder, a .rhai file or an OpenSim .osim model",
+            "{} does not exist; give a scene folder, a .rhai file, an OpenSim .osim model or an \
+             MJCF .xml model",
             path.display()
         )));
     }
-    let report = paleomech_osim::import_osim(path).map_err(|e| CliError::user(e.to_string()))?;
-    for w in report
-        .warnings
-        .iter()
-        .filter(|w| w.kind == paleomech_osim::WarningKind::Unsupported)
-    {
-        eprintln!("warning: {w}");
-    }
-    let model = report.model;
+    let model = if source == ModelSource::Osim {
+        let report =
+            paleomech_osim::import_osim(path).map_err(|e| CliError::user(e.to_string()))?;
+        for w in report
+            .warnings
+            .iter()
+            .filter(|w| w.kind == paleomech_osim::WarningKind::Unsupported)
+        {
+            eprintln!("warning: {w}");
+        }
+        report.model
+    } else {
+        let imported =
+            paleomech_mujoco::import_mjcf(path).map_err(|e| CliError::user(e.to_string()))?;
+        for w in &imported.warnings {
+            eprintln!("warning: {w}");
+        }
+        imported.model
+    };
     let name = if model.name.is_empty() {
         path.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -119,6 +148,6 @@ pub fn load_model_source(path: &Path) -> Result<LoadedModel, CliError> {
             build: Default::default(),
             params: Vec::new(),
         },
-        source: ModelSource::Osim,
+        source,
     })
 }

@@ -37,7 +37,7 @@ impl From<WrapModeArg> for WrapMode {
 /// Arguments of `paleomech moment-arms`.
 #[derive(Debug, Args)]
 pub struct MomentArmsArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub model: PathBuf,
     /// The motion: OpenSim .mot/.sto (degrees or radians per its header) or CSV of coordinates.
     #[arg(long)]
@@ -53,7 +53,7 @@ pub struct MomentArmsArgs {
     /// crosses).
     #[arg(long, value_delimiter = ',')]
     pub coordinates: Vec<String>,
-    /// Wrapping algorithms (default: opensim for an .osim, the scene's own mode for a scene).
+    /// Wrapping algorithms (default: opensim for an .osim, mujoco for an MJCF .xml, the scene's own mode for a scene).
     #[arg(long, value_enum)]
     pub wrap_mode: Option<WrapModeArg>,
     /// The OpenSim storage copy of the table (default: the --out path with extension .sto).
@@ -78,6 +78,7 @@ pub fn moment_arms(args: &MomentArmsArgs) -> Result<(), CliError> {
     match (args.wrap_mode, loaded.source) {
         (Some(m), _) => model.wrap_mode = m.into(),
         (None, ModelSource::Osim) => model.wrap_mode = WrapMode::OpenSim,
+        (None, ModelSource::Mjcf) => model.wrap_mode = WrapMode::MuJoCo,
         (None, ModelSource::Scene) => {}
     }
     let motion = paleomech_osim::read_motion(&args.motion, &model)

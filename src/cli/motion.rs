@@ -21,7 +21,7 @@ const ZERO_ARM: f64 = 1e-12;
 /// Arguments of `paleomech motion`.
 #[derive(Debug, Args)]
 pub struct MotionArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub scene: PathBuf,
     /// The motion: OpenSim .mot/.sto (degrees or radians per its header) or CSV of coordinates.
     #[arg(long)]

@@ -40,7 +40,7 @@ const CONTACT_THRESHOLD: f64 = 1.0;
 /// Arguments of `paleomech playback`.
 #[derive(Debug, Args)]
 pub struct PlaybackArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub scene: PathBuf,
     /// The motion: OpenSim .mot/.sto (degrees or radians per its header) or CSV of coordinates.
     #[arg(long)]

@@ -71,7 +71,7 @@ use super::{CliError, load_model_source, write_atomically};
 /// Arguments of `paleomech rom`.
 #[derive(Debug, Args)]
 pub struct RomArgs {
-    /// A scene folder (with scene.rhai), a .rhai file or an OpenSim .osim model.
+    /// A scene folder (with scene.rhai), a .rhai file, an OpenSim .osim model or an MJCF .xml model.
     pub scene: PathBuf,
     /// The joint to map (its parent and child bodies must have meshes).
     #[arg(long)]

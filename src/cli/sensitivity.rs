@@ -182,7 +182,7 @@ pub fn sensitivity_command(args: &SensitivityArgs) -> Result<(), CliError> {
         &scene.params,
         &args.params,
         |overrides: &BTreeMap<String, f64>| {
-            let io: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
+            let io: Rc<dyn SceneIo> = Rc::new(crate::FileIo);
             let s = load_scene_with_params(&args.scene, Some(io), overrides)
                 .map_err(|e| e.to_string())?;
             let spec = s.study.as_ref().ok_or("the scene lost its study")?;

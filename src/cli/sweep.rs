@@ -277,7 +277,7 @@ fn evaluate_rows(s: &Setup, rows: std::ops::Range<usize>) -> Vec<SampleOutcome> 
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let out = run_rows(&s.params, &s.plan, rows, &s.combinations, |overrides| {
-        let io: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
+        let io: Rc<dyn SceneIo> = Rc::new(crate::FileIo);
         let scene = load_scene_with_params(&s.scene_path, Some(io), overrides)
             .map_err(|e| e.to_string())?;
         let spec = scene.study.as_ref().ok_or("the scene lost its study")?;

@@ -3,6 +3,7 @@
 //!
 //! ```rhai
 //! import_osim("model/Rankin2016_Ostrich.osim");      // needs a SceneIo (the CLI gives one)
+//! import_mjcf("model/myolegs.xml");                  // or an MJCF (MuJoCo) model, MuJoCo wrap mode
 //! lock("R_knee_varus");                               // drop a coordinate from the analysis
 //! ground_contact(#{ body: "R_pes", at: [0.1, -0.02, 0.0] });
 //! reserve("R_mtp_angle", #{ bound: 738.0 });          // |τ| ≤ 738 N·m, cost (τ/738)²; reserve("x") = unbounded, cost τ²
@@ -38,6 +39,13 @@ use crate::paths::excursion::ExcursionSpec;
 pub trait SceneIo {
     /// Reads a model file (e.g. `.osim`).
     fn import_model(&self, path: &Path) -> Result<Model, String>;
+    /// Reads an MJCF (MuJoCo XML) model file. The default says this program cannot.
+    fn import_mjcf(&self, path: &Path) -> Result<Model, String> {
+        Err(format!(
+            "{}: this program cannot import MJCF models (run the scene with `paleomech`)",
+            path.display()
+        ))
+    }
     /// The coordinate values (rad or m, by coordinate name) of the motion frame nearest `time` (s).
     fn motion_frame(
         &self,
@@ -464,11 +472,15 @@ pub(super) fn import_model_file(
         ));
     };
     let path = resolve_asset(&b.dir, file).map_err(|e| format!("{call}: {e}"))?;
-    io.import_model(&path)
-        .map_err(|e| format!("{call}(\"{file}\"): {e}"))
+    let imported = if call == "import_mjcf" {
+        io.import_mjcf(&path)
+    } else {
+        io.import_model(&path)
+    };
+    imported.map_err(|e| format!("{call}(\"{file}\"): {e}"))
 }
 
-/// Registers the study verbs on `engine`, writing into `builder`: `import_osim`, `lock`,
+/// Registers the study verbs on `engine`, writing into `builder`: `import_osim`, `import_mjcf`, `lock`,
 /// `ground_contact`, `reserve`, `pose`, `motion_pose`, `strength`, `mtu_excursions` and
 /// `max_load_study`. `io` imports models and reads motion frames; without it `import_osim` and
 /// `motion_pose` fail with a script error.
@@ -477,23 +489,27 @@ pub fn register_study(
     builder: Rc<RefCell<SceneBuilder>>,
     io: Option<Rc<dyn SceneIo>>,
 ) {
-    let b = builder.clone();
-    let i = io.clone();
-    engine.register_fn(
-        "import_osim",
-        move |ctx: NativeCallContext, file: &str| -> CallResult<()> {
-            let pos = ctx.call_position();
-            let model = import_model_file("import_osim", file, &b.borrow(), i.as_deref())
-                .or_else(|e| fail(e, pos))?;
-            let mut builder = b.borrow_mut();
-            let name = std::mem::take(&mut builder.model.name);
-            builder.model = model;
-            if !name.is_empty() {
-                builder.model.name = name;
-            }
-            Ok(())
-        },
-    );
+    // `import_osim("m.osim")` and `import_mjcf("m.xml")`: the imported model replaces the
+    // scene's (keeping the scene's name when it has one).
+    for verb in ["import_osim", "import_mjcf"] {
+        let b = builder.clone();
+        let i = io.clone();
+        engine.register_fn(
+            verb,
+            move |ctx: NativeCallContext, file: &str| -> CallResult<()> {
+                let pos = ctx.call_position();
+                let model = import_model_file(verb, file, &b.borrow(), i.as_deref())
+                    .or_else(|e| fail(e, pos))?;
+                let mut builder = b.borrow_mut();
+                let name = std::mem::take(&mut builder.model.name);
+                builder.model = model;
+                if !name.is_empty() {
+                    builder.model.name = name;
+                }
+                Ok(())
+            },
+        );
+    }
     let b = builder.clone();
     engine.register_fn(
         "lock",

@@ -48,6 +48,10 @@ struct Row {
     strength: f64,
     /// Muscles whose MuJoCo LT is negative (the engine keeps 0).
     negative_lt: Vec<String>,
+    /// Largest mass-property difference of the bodies that agree (see [`compare`]).
+    mass: f64,
+    /// Bodies whose mass properties differ from MuJoCo's compiled ones, with the difference.
+    mass_differs: Vec<String>,
 }
 
 /// Writes MyoLeg (with its absolute meshdir) into `dir` with myo-sim; returns the path.
@@ -129,6 +133,28 @@ fn compare(python: &Path, name: &str, xml: &Path, model: &Model) -> Row {
             "{name}: qpos0 of {k} is the default"
         );
     }
+    // Mass properties: mass (relative), COM (m) and inertia (relative to its largest element).
+    for (b, body) in mj["bodies"].as_array().unwrap().iter().enumerate().skip(1) {
+        let ours = &model.bodies[model.body_index(body.as_str().unwrap()).unwrap() - 1];
+        let theirs = &mj["mass"][b];
+        let m = theirs["mass"].as_f64().unwrap();
+        let mut e = (m - ours.mass).abs() / m.max(1e-12);
+        for k in 0..3 {
+            e = e.max((theirs["com"][k].as_f64().unwrap() - ours.com[k]).abs());
+            let scale = (0..9)
+                .map(|i| theirs["inertia"][i].as_f64().unwrap().abs())
+                .fold(1e-300, f64::max);
+            for c in 0..3 {
+                let d = theirs["inertia"][3 * k + c].as_f64().unwrap() - ours.inertia.col(c)[k];
+                e = e.max(d.abs() / scale);
+            }
+        }
+        if e > EXACT {
+            row.mass_differs.push(format!("{} ({e:.1e})", ours.name));
+        } else {
+            row.mass = row.mass.max(e);
+        }
+    }
     let tree = PathModel::new(model).unwrap();
     let mut worst = String::new();
     for (p, q) in poses.iter().enumerate() {
@@ -193,11 +219,11 @@ fn section(rows: &[Row]) -> String {
          with the engine's at the default pose and 100 uniform poses. MyoLeg is myo-sim's own file;\n\
          the others are this repository's scenes exported with `export_mjcf` and read back.\n\n",
     );
-    s.push_str("| model | poses | tendons | independent coordinates | couplers | wrap geoms on paths | max \\|ΔL\\| (m) | max \\|Δr\\| (m) | body poses | Fmax, L0, LT (relative) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    s.push_str("| model | poses | tendons | independent coordinates | couplers | wrap geoms on paths | max \\|ΔL\\| (m) | max \\|Δr\\| (m) | body poses | Fmax, L0, LT (relative) | mass properties |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} |",
+            "| {} | {} | {} | {} | {} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e}{} |",
             r.name,
             r.poses,
             r.tendons,
@@ -207,10 +233,25 @@ fn section(rows: &[Row]) -> String {
             r.length,
             r.moment_arm,
             r.body_pose,
-            r.strength
+            r.strength,
+            r.mass,
+            if r.mass_differs.is_empty() {
+                String::new()
+            } else {
+                format!("; differ: {}", r.mass_differs.join(", "))
+            }
         );
     }
-    s.push('\n');
+    s.push_str(
+        "\nMass properties: the largest of the relative mass difference, the COM difference (m) and \
+         the inertia difference relative to its largest element, against MuJoCo's compiled \
+         `body_mass`, `body_ipos` and `body_iquat`/`body_inertia`. Bodies listed as differing: \
+         MyoLeg's talus and toes get their mass from mesh geoms, which the importer integrates \
+         exactly (the toes' open mesh through its convex hull, with a warning) while MuJoCo's \
+         default `legacy` mesh inertia does not; the exported ostrich pelvis has an inertia that \
+         violates the triangle inequality, which MuJoCo's `balanceinertia` (written by \
+         `export_mjcf`) changes at compile time. Paths do not depend on masses.\n\n",
+    );
     for r in rows.iter().filter(|r| !r.negative_lt.is_empty()) {
         let _ = writeln!(
             s,

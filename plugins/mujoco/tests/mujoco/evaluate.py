@@ -13,7 +13,7 @@ LT (from `lengthrange` and `range`: L0 = Δlengthrange / Δrange, LT = lengthran
 per pose, per tendon the length (ten_length, m) and the moment arm about every
 coordinate that has its own independent joint, r = -dL/dq = -(ten_J[dof(q)] + sum over the
 equalities that follow q of ten_J[dof(dependent)] * dpoly/du), and the body poses (xpos, m;
-xmat, row-major) of every body.
+xmat, row-major) of every body; per body its compiled mass, COM and inertia about the COM.
 """
 
 import json
@@ -95,6 +95,18 @@ def main():
             "moment_arms": np.array(arms).T.tolist(),
             "xpos": np.array(d.xpos).tolist(),
             "xmat": np.array(d.xmat).tolist(),
+        })
+    # Compiled mass properties per body: mass (kg), COM in the body frame (m) and the inertia
+    # about the COM in the body frame (kg m^2, row-major), from body_iquat and body_inertia.
+    out["mass"] = []
+    for b in range(m.nbody):
+        r = np.zeros(9)
+        mujoco.mju_quat2Mat(r, m.body_iquat[b])
+        r = r.reshape(3, 3)
+        out["mass"].append({
+            "mass": float(m.body_mass[b]),
+            "com": np.array(m.body_ipos[b]).tolist(),
+            "inertia": (r @ np.diag(m.body_inertia[b]) @ r.T).ravel().tolist(),
         })
     json.dump(out, open(out_path, "w"))
 
