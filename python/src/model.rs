@@ -235,6 +235,33 @@ impl Model {
         })
     }
 
+    /// Imports an MJCF (MuJoCo XML) model (MuJoCo wrap mode, as the CLI uses for .xml files).
+    /// Raises ModelError naming the file, line and column. What was not imported or changed is
+    /// listed in `warnings`.
+    #[staticmethod]
+    fn from_mjcf(path: PathBuf) -> PyResult<Model> {
+        if !path.is_file() {
+            return Err(ModelError::new_err(format!(
+                "{} does not exist; give an MJCF .xml file",
+                path.display()
+            )));
+        }
+        let imported = paleomech_mujoco::import_mjcf(&path)
+            .map_err(|e| ModelError::new_err(e.to_string()))?;
+        let model = imported.model;
+        let paths = path_model(&model, &path)?;
+        Ok(Model {
+            inner: Arc::new(Loaded {
+                paths,
+                model,
+                study: None,
+                file: path,
+                source: "mjcf",
+                warnings: imported.warnings,
+            }),
+        })
+    }
+
     /// The model's name.
     #[getter]
     fn name(&self) -> String {

@@ -121,6 +121,23 @@ def test_osim_errors_carry_file_and_line(tmp_path):
         paleomech.Model.from_osim(tmp_path / "none.osim")
 
 
+def test_mjcf_models_load_with_mujoco_wrapping(repo, tmp_path):
+    myoleg = paleomech.Model.from_mjcf(repo / "tests/data/mujoco/myolegs.xml")
+    assert myoleg.source == "mjcf"
+    assert myoleg.wrap_mode == "mujoco"
+    assert len(myoleg.muscles) == 80 and "knee_angle_r" in myoleg.coordinates
+    r = myoleg.moment_arms(myoleg.default_pose)
+    assert r.shape == (80, 28) and np.isfinite(r).all()
+    assert any("glmax3_r" in w for w in myoleg.warnings)
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco>\n  <worldbody>\n    <bdy/>\n  </worldbody>\n</mujoco>\n")
+    with pytest.raises(paleomech.ModelError) as e:
+        paleomech.Model.from_mjcf(bad)
+    assert f"{bad}:3:5: unknown MJCF element <bdy>" in str(e.value)
+    with pytest.raises(paleomech.ModelError, match="does not exist"):
+        paleomech.Model.from_mjcf(tmp_path / "none.xml")
+
+
 def test_a_model_without_study_has_no_max_load(ostrich):
     with pytest.raises(paleomech.StudyError, match="declares no study"):
         ostrich.max_load()
