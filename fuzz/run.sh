@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
 shift || true
-ALL=(obj stl ply vtp index_file motion osim scene)
+ALL=(obj stl ply vtp index_file motion osim scene mjcf)
 [ "$#" -gt 0 ] && TARGETS=("$@") || TARGETS=("${ALL[@]}")
 export CARGO_TARGET_DIR="${FUZZ_TARGET_DIR:-$HOME/.cache/paleomech-fuzz-target}"
 JOBS="${FUZZ_JOBS:-1}"
@@ -48,6 +48,7 @@ seed vtp $(git ls-files '*.vtp')
 seed osim $(git ls-files '*.osim')
 seed motion $(git ls-files '*.mot' '*.sto')
 seed scene $(git ls-files '*.rhai')
+seed mjcf $(git ls-files '*.xml' | grep -v -e '^fuzz/' -e 'Cargo' || true)
 # Index files: the repository's are plain text; the target reads a vertex count first.
 for f in $(git ls-files '*.idx' '*.txt' | grep -i -e index -e select || true); do
     { printf '\xff\xff'; cat "$f"; } > "fuzz/corpus/index_file/$(echo "$f" | tr / _)"
@@ -69,6 +70,7 @@ for t in "${TARGETS[@]}"; do
     case "$t" in
         osim) dict=(-dict=fuzz/dict/osim.dict) max_len=131072 ;;
         scene) dict=(-dict=fuzz/dict/rhai.dict) ;;
+        mjcf) dict=(-dict=fuzz/dict/mjcf.dict) max_len=131072 ;;
     esac
     mkdir -p "fuzz/artifacts/$t"
     log="$LOGS/$t.log"
