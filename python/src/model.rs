@@ -246,8 +246,8 @@ impl Model {
                 path.display()
             )));
         }
-        let imported = paleomech_mujoco::import_mjcf(&path)
-            .map_err(|e| ModelError::new_err(e.to_string()))?;
+        let imported =
+            paleomech_mujoco::import_mjcf(&path).map_err(|e| ModelError::new_err(e.to_string()))?;
         let model = imported.model;
         let paths = path_model(&model, &path)?;
         Ok(Model {

@@ -520,8 +520,9 @@ impl Reader<'_> {
         joints: &[MjJoint],
     ) -> Result<(), MjcfImportError> {
         if joints.is_empty() {
+            let weld = self.unique_joint_name(format!("{name}_weld"));
             self.model.joints.push(Joint {
-                name: format!("{name}_weld"),
+                name: weld,
                 joint_type: JointType::Weld,
                 parent: parent.to_string(),
                 child: name.to_string(),
@@ -541,6 +542,12 @@ impl Reader<'_> {
                 name.to_string()
             } else {
                 let i = format!("{name}/{}", k + 1);
+                if self.model.body_index(&i).is_some() {
+                    return Err(el.error(format!(
+                        "body '{name}' needs a massless body '{i}' between its joints, and a body \
+                         of that name exists; rename it"
+                    )));
+                }
                 self.model.bodies.push(Body {
                     name: i.clone(),
                     mass: 0.0,
@@ -569,11 +576,38 @@ impl Reader<'_> {
             } else {
                 offset(anchor, DQuat::IDENTITY)
             };
-            let joint = self.run_joint(run, &from, &to, parent_offset, anchor, pos, quat)?;
+            let before = self.model.coordinates.len();
+            let mut joint = self.run_joint(run, &from, &to, parent_offset, anchor, pos, quat)?;
+            for c in &self.model.coordinates[before..] {
+                if self.model.coordinates[..before]
+                    .iter()
+                    .any(|o| o.name == c.name)
+                {
+                    return Err(el.error(format!(
+                        "body '{name}': coordinate '{}' of its joints is also another joint's \
+                         coordinate; rename one of the joints",
+                        c.name
+                    )));
+                }
+            }
+            joint.name = self.unique_joint_name(joint.name);
             self.model.joints.push(joint);
             from = to;
         }
         Ok(())
+    }
+
+    /// `name`, or `name#2`, `name#3`… when an engine joint already has it (engine joint names
+    /// are derived from MJCF names, which may repeat them).
+    fn unique_joint_name(&self, name: String) -> String {
+        let taken = |n: &str| self.model.joints.iter().any(|j| j.name == n);
+        if !taken(&name) {
+            return name;
+        }
+        (2..)
+            .map(|k| format!("{name}#{k}"))
+            .find(|n| !taken(n))
+            .expect("an unused name")
     }
 
     /// One engine joint for a run of joints; adds their coordinates.

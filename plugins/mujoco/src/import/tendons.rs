@@ -241,6 +241,15 @@ fn wrap_surface(
             format!("{g}@{s}")
         }
     };
+    // Unique among the model's surfaces (a geom may itself be named like `<geom>@<site>`).
+    let name = if model.wrap_surfaces.iter().any(|w| w.name == name) {
+        (2..)
+            .map(|k| format!("{name}#{k}"))
+            .find(|n| !model.wrap_surfaces.iter().any(|w| &w.name == n))
+            .expect("an unused name")
+    } else {
+        name
+    };
     let shape = if cylinder {
         let half = geom
             .size
@@ -326,6 +335,18 @@ fn actuator(
         };
         let lr = v.fixed("lengthrange", 2)?.unwrap_or(vec![0.0, 0.0]);
         let here = format!("{}:{}", a.file, a.line);
+        if !name.is_empty()
+            && model
+                .muscles
+                .iter()
+                .enumerate()
+                .any(|(k, o)| k != m && o.name == name)
+        {
+            return Err(a.error(format!(
+                "muscle actuator '{name}' names its muscle, and another muscle (a tendon or an \
+                 earlier actuator) already has that name; rename one"
+            )));
+        }
         let muscle = &mut model.muscles[m];
         if !name.is_empty() {
             muscle.name = name.clone();

@@ -1,0 +1,51 @@
+//! Inputs the `mjcf` fuzz target (docs/reliability.md) found to break the importer's invariant
+//! (an imported model validates and holds no non-finite number; a refused one gets an error at a
+//! line and column of the file), kept as regression tests: every file of `tests/data/fuzz/` is
+//! imported, and the named cases must give the error their fix introduced.
+
+use std::path::Path;
+
+use paleomech_mujoco::{MjcfImportError, import_mjcf_str};
+
+fn fuzz_dir() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz")
+}
+
+#[test]
+fn every_stored_input_imports_a_valid_model_or_fails_at_a_line() {
+    let mut n = 0;
+    for e in std::fs::read_dir(fuzz_dir()).unwrap() {
+        let path = e.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines = 1 + text.matches('\n').count() as u32;
+        match import_mjcf_str(&text, "fuzz.xml", None) {
+            Ok(r) => {
+                let issues = paleomech_engine::model::validate(&r.model);
+                assert!(issues.is_empty(), "{}: {issues:?}", path.display());
+                assert!(!paleomech_engine::finite::has_non_finite(&r.model));
+            }
+            Err(MjcfImportError::At { line, column, .. }) => {
+                assert!(
+                    (1..=lines).contains(&line) && column >= 1,
+                    "{}: line {line}",
+                    path.display()
+                );
+            }
+            Err(e) => panic!("{}: {e}", path.display()),
+        }
+        n += 1;
+    }
+    assert!(n >= 1);
+}
+
+/// Two muscle actuators named alike on different tendons (the fuzzer renamed one): the muscle
+/// takes its actuator's name, so the second is refused where it is declared.
+#[test]
+fn an_actuator_named_like_another_muscle_is_refused() {
+    let text = std::fs::read_to_string(fuzz_dir().join("duplicate_muscle_name.xml")).unwrap();
+    let e = import_mjcf_str(&text, "fuzz.xml", None).unwrap_err().to_string();
+    assert!(
+        e.contains("muscle actuator 'm2' names its muscle, and another muscle"),
+        "{e}"
+    );
+}
