@@ -14,7 +14,11 @@ virtual-work moment arms of every muscle about every coordinate), and `PathModel
 over all N poses on a rayon pool of 1 and of 2 threads. The examples' timers exclude model import.
 
 Also Paleomech with the model switched to exact-geodesic wrapping (`--geodesic`), the algorithm
-family MuJoCo uses, for reference (the ratio line is OpenSim mode, as imported).
+family MuJoCo uses, for reference (the ratio line is OpenSim mode, as imported), and Paleomech on
+the very file MuJoCo times: `tests/data/mujoco/myolegs.xml` (myo-sim 0.2.3's MyoLeg, imported with
+`import_mjcf`, MuJoCo wrap mode; its lengths and moment arms equal MuJoCo's to 1e-15 m,
+plugins/mujoco/tests/import_live.rs) at N poses of its own sampler, printed as
+`ratio_paleomech_myoleg_over_mujoco`.
 
 Each repetition runs MuJoCo, then Paleomech single thread (both wrap modes), then the batch API
 on 1 and 2 threads;
@@ -36,6 +40,7 @@ import time
 PINS = ["mujoco==4.1.0", "myo-sim==0.2.3", "numpy==2.4.6"]
 HERE = os.path.dirname(os.path.abspath(__file__))
 MODEL = "tests/data/opensim/Rajagopal2016.osim"
+MYOLEG = "tests/data/mujoco/myolegs.xml"
 SEED = 20160035
 
 
@@ -124,10 +129,10 @@ def build_paleomech(repo):
     return os.path.join(target, "release", "examples", "paths_at_poses")
 
 
-def time_paleomech(exe, repo, n, api, threads=1, geodesic=False):
+def time_paleomech(exe, repo, n, api, threads=1, geodesic=False, model=MODEL):
     """The example's report for n random poses with `api`: seconds = the fastest of three passes
     in one process (model import excluded; the first pass warms caches and buffers)."""
-    out = subprocess.run([exe, os.path.join(repo, MODEL), "--poses", str(n), "--seed", str(SEED),
+    out = subprocess.run([exe, os.path.join(repo, model), "--poses", str(n), "--seed", str(SEED),
                           "--api", api, "--threads", str(threads), "--repeat", "3"]
                          + (["--geodesic"] if geodesic else []),
                          cwd=repo, check=True, capture_output=True, text=True).stdout
@@ -152,21 +157,27 @@ def main():
     print("MyoLeg (MuJoCo %s): %d tendons, %d wrap elements, %d joints; Rajagopal2016 (Paleomech): "
           "80 muscles x 39 coordinates; %d poses, %d repetitions, interleaved"
           % (mujoco.__version__, m.ntendon, m.nwrap, m.njnt, a.poses, a.repetitions))
-    runs = {"mujoco": [], "paleomech": [], "geodesic": [], "batch1": [], "batch2": []}
+    runs = {"mujoco": [], "paleomech": [], "geodesic": [], "batch1": [], "batch2": [],
+            "myoleg": []}
     for r in range(a.repetitions):
         t = [time_mujoco(m, d, poses),
              time_paleomech(exe, repo, a.poses, "values")["seconds"],
              time_paleomech(exe, repo, a.poses, "values", geodesic=True)["seconds"],
              time_paleomech(exe, repo, a.poses, "batch", 1)["seconds"],
-             time_paleomech(exe, repo, a.poses, "batch", 2)["seconds"]]
+             time_paleomech(exe, repo, a.poses, "batch", 2)["seconds"],
+             time_paleomech(exe, repo, a.poses, "values", model=MYOLEG)["seconds"]]
         for k, v in zip(runs, t):
             runs[k].append(v)
         print("rep %d: MuJoCo %.1f us/pose; Paleomech %.1f us/pose (geodesic wrapping %.1f), "
-              "batch %.1f us/pose on 1 thread, %.1f on 2" % (r, *(1e6 * v / a.poses for v in t)))
+              "batch %.1f us/pose on 1 thread, %.1f on 2; MyoLeg imported in Paleomech %.1f"
+              % (r, *(1e6 * v / a.poses for v in t)))
     best = {k: 1e6 * min(v) / a.poses for k, v in runs.items()}
     print("minimum over repetitions, per pose: MuJoCo %.1f us; Paleomech %.1f us single thread "
-          "(%.1f us with geodesic wrapping), batch %.1f us on 1 thread, %.1f us on 2 threads"
+          "(%.1f us with geodesic wrapping), batch %.1f us on 1 thread, %.1f us on 2 threads; "
+          "the same MyoLeg file imported into Paleomech (MuJoCo wrap mode) %.1f us single thread"
           % tuple(best[k] for k in runs))
+    print("ratio_paleomech_myoleg_over_mujoco: %.2f (the same model on both sides)"
+          % (best["myoleg"] / best["mujoco"]))
     print("ratio_paleomech_geodesic_over_mujoco: %.2f" % (best["geodesic"] / best["mujoco"]))
     print("ratio_paleomech_batch2_over_mujoco: %.2f" % (best["batch2"] / best["mujoco"]))
     print("ratio_paleomech_over_mujoco: %.2f" % (best["paleomech"] / best["mujoco"]))

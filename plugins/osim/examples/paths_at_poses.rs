@@ -1,5 +1,6 @@
 //! Times Paleomech's muscle lengths + moment arms of every muscle about every coordinate of an
-//! OpenSim model, and prints the seconds and a checksum as JSON.
+//! OpenSim model (or of an MJCF model, `MODEL.xml`, imported in MuJoCo wrap mode), and prints the
+//! seconds and a checksum as JSON.
 //! Used by `benches/opensim_paths.py` (poses from a JSON file, timed against OpenSim) and by
 //! `benches/mujoco_paths.py` (random poses, timed against MuJoCo).
 //!
@@ -48,7 +49,7 @@ struct Options {
 }
 
 fn parse() -> Result<Options, String> {
-    let usage = "usage: paths_at_poses MODEL.osim (POSES.json | --poses N) [--seed S] \
+    let usage = "usage: paths_at_poses MODEL.osim|MODEL.xml (POSES.json | --poses N) [--seed S] \
                  [--repeat R] [--api full|values|batch] [--threads T] [--digest] [--geodesic]";
     let mut args = std::env::args().skip(1);
     let mut o = Options {
@@ -159,7 +160,13 @@ fn run(pm: &PathModel, qs: &[Vec<f64>], o: &Options) -> Result<(f64, u64), Strin
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let o = parse()?;
-    let mut model = paleomech_osim::import_osim(o.model.as_ref())?.model;
+    // An MJCF model (MyoLeg: the model MuJoCo times in benches/mujoco_paths.py) is imported in
+    // MuJoCo wrap mode, an .osim in OpenSim wrap mode.
+    let mut model = if o.model.ends_with(".xml") {
+        paleomech_mujoco::import_mjcf(o.model.as_ref())?.model
+    } else {
+        paleomech_osim::import_osim(o.model.as_ref())?.model
+    };
     if o.geodesic {
         model.wrap_mode = WrapMode::Geodesic;
     }
