@@ -19,8 +19,16 @@ fuzz_target!(|data: &[u8]| {
                 issues.is_empty(),
                 "imported model does not validate: {issues:?}"
             );
+            // ±inf control bounds are the engine's unbounded motor (MuJoCo's ctrllimited="false",
+            // OpenSim's default); every other number must be finite.
+            let mut model = imported.model.clone();
+            for a in &mut model.actuators {
+                if a.min_control == f64::NEG_INFINITY && a.max_control == f64::INFINITY {
+                    (a.min_control, a.max_control) = (0.0, 0.0);
+                }
+            }
             assert!(
-                !paleomech_fuzz::has_non_finite(&imported.model),
+                !paleomech_fuzz::has_non_finite(&model),
                 "imported model holds a non-finite number"
             );
         }

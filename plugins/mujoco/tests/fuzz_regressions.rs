@@ -22,7 +22,14 @@ fn every_stored_input_imports_a_valid_model_or_fails_at_a_line() {
             Ok(r) => {
                 let issues = paleomech_engine::model::validate(&r.model);
                 assert!(issues.is_empty(), "{}: {issues:?}", path.display());
-                assert!(!paleomech_engine::finite::has_non_finite(&r.model));
+                // ±inf control bounds are an unbounded motor; nothing else may be non-finite.
+                let mut m = r.model.clone();
+                for a in &mut m.actuators {
+                    if a.min_control.is_infinite() && a.max_control.is_infinite() {
+                        (a.min_control, a.max_control) = (0.0, 0.0);
+                    }
+                }
+                assert!(!paleomech_engine::finite::has_non_finite(&m));
             }
             Err(MjcfImportError::At { line, column, .. }) => {
                 assert!(
@@ -43,9 +50,26 @@ fn every_stored_input_imports_a_valid_model_or_fails_at_a_line() {
 #[test]
 fn an_actuator_named_like_another_muscle_is_refused() {
     let text = std::fs::read_to_string(fuzz_dir().join("duplicate_muscle_name.xml")).unwrap();
-    let e = import_mjcf_str(&text, "fuzz.xml", None).unwrap_err().to_string();
+    let e = import_mjcf_str(&text, "fuzz.xml", None)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("muscle actuator 'm2' names its muscle, and another muscle"),
+        "{e}"
+    );
+}
+
+/// A motor with `ctrllimited="true"` and no `ctrlrange` (the fuzzer misspelt the attribute): a
+/// positioned error, not an unbounded motor.
+#[test]
+fn a_limited_motor_needs_its_range() {
+    let text =
+        std::fs::read_to_string(fuzz_dir().join("ctrllimited_without_ctrlrange.xml")).unwrap();
+    let e = import_mjcf_str(&text, "fuzz.xml", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("motor 'kneemotor' is ctrllimited but has no ctrlrange"),
         "{e}"
     );
 }

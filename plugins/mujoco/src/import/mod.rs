@@ -68,6 +68,7 @@ fn build(root: &tree::El, file: &str, dir: Option<&Path>) -> Result<MjcfImport, 
     tree.warnings
         .splice(0..0, compiler.not_applied.iter().cloned());
     tendons::read_tendons(root, &defaults, &mut tree, &mut model)?;
+    overflow_check(root, &model)?;
     let issues = validate(&model);
     if !issues.is_empty() {
         return Err(MjcfImportError::Invalid {
@@ -83,4 +84,54 @@ fn build(root: &tree::El, file: &str, dir: Option<&Path>) -> Result<MjcfImport, 
         model,
         warnings: tree.warnings,
     })
+}
+
+/// Refuses a model in which a derived number (mass, inertia, pose, muscle length) overflowed
+/// from finite but huge inputs; ±inf control bounds (an unbounded motor) are allowed.
+fn overflow_check(root: &tree::El, model: &Model) -> Result<(), MjcfImportError> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    for b in &model.bodies {
+        let ok = finite(&[b.mass])
+            && b.com.is_finite()
+            && finite(&b.inertia.to_cols_array())
+            && b.meshes
+                .iter()
+                .all(|m| m.offset.translation.is_finite() && m.offset.orientation_xyz.is_finite());
+        if !ok {
+            return Err(root.error(format!(
+                "body '{}': its mass properties or mesh pose overflow (a size, density or mass \
+                 in the file is too large); check the values and their units",
+                b.name
+            )));
+        }
+    }
+    for j in &model.joints {
+        let o = [j.parent_offset, j.child_offset];
+        if !o
+            .iter()
+            .all(|o| o.translation.is_finite() && o.orientation_xyz.is_finite())
+        {
+            return Err(root.error(format!(
+                "joint '{}': its frame overflows (a position in the file is too large)",
+                j.name
+            )));
+        }
+    }
+    for m in &model.muscles {
+        if !finite(&[m.fmax, m.optimal_fibre_length, m.tendon_slack_length]) {
+            return Err(root.error(format!(
+                "muscle '{}': Fmax or its lengths overflow (force, gear or lengthrange too large)",
+                m.name
+            )));
+        }
+    }
+    if paleomech_engine::finite::has_non_finite(&model.couplers)
+        || paleomech_engine::finite::has_non_finite(&model.coordinates)
+    {
+        return Err(root.error(
+            "a joint equality's polynomial or a joint's range overflows (a polycoef, ref or range \
+             in the file is too large)",
+        ));
+    }
+    Ok(())
 }

@@ -414,9 +414,16 @@ fn actuator(
                 "auto" => v.raw("ctrlrange").is_some(),
                 other => super::attrs::boolean(a, "ctrllimited", other)?,
             };
-            let range = match v.fixed("ctrlrange", 2)?.filter(|_| limited) {
-                Some(r) => r,
-                None => vec![f64::NEG_INFINITY, f64::INFINITY],
+            let range = match (limited, v.fixed("ctrlrange", 2)?) {
+                (true, Some(r)) if r[0] < r[1] => r,
+                (true, _) => {
+                    return Err(a.error(format!(
+                        "motor '{name}' is ctrllimited but has no ctrlrange with lower < upper; \
+                         give ctrlrange=\"lo hi\""
+                    )));
+                }
+                // Unbounded controls, as OpenSim's default (±inf).
+                (false, _) => vec![f64::NEG_INFINITY, f64::INFINITY],
             };
             model.actuators.push(CoordinateActuator {
                 name: if name.is_empty() {
