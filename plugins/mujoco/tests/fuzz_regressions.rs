@@ -73,3 +73,33 @@ fn a_limited_motor_needs_its_range() {
         "{e}"
     );
 }
+
+/// Truncated MJCF (issue 21): every prefix of the CLI test's arm model, and every 211th prefix of
+/// MyoLeg, is refused at a line and column inside the prefix (XML cannot end before `</mujoco>`).
+#[test]
+fn truncated_files_are_refused_where_they_end() {
+    let myoleg = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/mujoco/myolegs.xml"),
+    )
+    .unwrap();
+    let arm = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/mjcf/arm.xml"),
+    )
+    .unwrap();
+    for (text, step) in [(&arm, 1), (&myoleg, 211)] {
+        let end = text.trim_end().len();
+        for cut in (1..end).step_by(step).filter(|c| text.is_char_boundary(*c)) {
+            let prefix = &text[..cut];
+            let lines = 1 + prefix.matches('\n').count() as u32;
+            match import_mjcf_str(prefix, "cut.xml", None) {
+                Err(MjcfImportError::At { line, .. }) => {
+                    assert!(
+                        (1..=lines).contains(&line),
+                        "cut at {cut}: line {line} of {lines}"
+                    )
+                }
+                other => panic!("cut at {cut}: {other:?}"),
+            }
+        }
+    }
+}
