@@ -5,7 +5,7 @@
 //! - `<compiler>` angle, eulerseq, meshdir/assetdir, autolimits, inertiafromgeom,
 //!   inertiagrouprange; `<default>` classes with `childclass`; `<include>` files (inside the
 //!   model's folder);
-//! - bodies with their pose, `<inertial>` or geom-derived mass, mesh geoms for display;
+//! - bodies with their pose (joints through [`joint_runs`]), `<inertial>` or geom-derived mass, mesh geoms for display;
 //! - hinge and slide joints as coordinates named after the joint, in radians and metres of
 //!   MuJoCo's `qpos` (default = `ref`, MuJoCo's `qpos0`); ball and free joints as `<joint>_rx …`
 //!   and `<joint>_tx … _rz` coordinates (see [`bodies`]);
@@ -20,6 +20,7 @@ pub mod attrs;
 pub mod bodies;
 pub mod error;
 pub mod inertia;
+pub mod joint_runs;
 pub mod tendons;
 pub mod tree;
 

@@ -270,7 +270,7 @@ fn wrap_surface(
         shape,
         offset: Offset {
             translation: geom.pos,
-            orientation_xyz: super::bodies::xyz_angles(quat),
+            orientation_xyz: super::joint_runs::xyz_angles(quat),
         },
         side: match side {
             Some(_) => WrapSide::Constrained {
