@@ -599,31 +599,21 @@ impl Reader<'_> {
         let mut jt = JointType::Custom;
         for j in run {
             match j.kind {
-                "hinge" => {
+                "hinge" | "slide" => {
+                    let (kind, axes) = if j.kind == "hinge" {
+                        (CoordinateKind::Rotational, &mut rotations)
+                    } else {
+                        (CoordinateKind::Translational, &mut translations)
+                    };
                     let c = add_coordinate(
                         self.model,
                         &mut names,
                         j.name.clone(),
-                        CoordinateKind::Rotational,
+                        kind,
                         j.reference,
                         j.range,
                     );
-                    rotations.push(TransformAxis {
-                        axis: j.axis,
-                        terms: vec![shifted(c, j.reference)],
-                    });
-                    self.record(j, &names[c..=c]);
-                }
-                "slide" => {
-                    let c = add_coordinate(
-                        self.model,
-                        &mut names,
-                        j.name.clone(),
-                        CoordinateKind::Translational,
-                        j.reference,
-                        j.range,
-                    );
-                    translations.push(TransformAxis {
+                    axes.push(TransformAxis {
                         axis: j.axis,
                         terms: vec![shifted(c, j.reference)],
                     });
