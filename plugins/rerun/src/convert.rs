@@ -3,7 +3,9 @@
 
 use glam::{DAffine3, DVec3};
 use re_sdk_types::archetypes::Transform3D;
-use re_sdk_types::components::TransformMat3x3;
+use re_sdk_types::components::{TransformMat3x3, Translation3D};
+
+use crate::columns::Row;
 
 /// A point or vector (m, or any unit) as Rerun's `[f32; 3]`.
 pub fn vec3(v: DVec3) -> [f32; 3] {
@@ -19,9 +21,22 @@ pub fn finite(v: DVec3) -> bool {
 /// A pose (frame → parent, translation in m) as a Rerun `Transform3D` with the full 3×3 matrix
 /// (column-major), so non-orthonormal matrices are shown exactly as computed.
 pub fn transform(pose: &DAffine3) -> Transform3D {
+    Transform3D::from_translation_mat3x3(vec3(pose.translation), mat3x3(pose))
+}
+
+/// Adds the components of [`transform`]`(pose)` to a buffered row.
+pub fn push_transform(row: &mut Row<'_>, pose: &DAffine3) {
+    row.push(
+        Transform3D::descriptor_translation(),
+        [Translation3D::from(vec3(pose.translation))],
+    )
+    .push(Transform3D::descriptor_mat3x3(), [mat3x3(pose)]);
+}
+
+/// The 3×3 part of a pose, column-major, as f32.
+fn mat3x3(pose: &DAffine3) -> TransformMat3x3 {
     let cols = pose.matrix3.to_cols_array_2d();
-    let m = cols.map(|c| c.map(|x| x as f32));
-    Transform3D::from_translation_mat3x3(vec3(pose.translation), TransformMat3x3::from(m))
+    TransformMat3x3::from(cols.map(|c| c.map(|x| x as f32)))
 }
 
 /// True when the pose has only finite entries.

@@ -21,6 +21,10 @@
 //! | `legend/activation` | `TextDocument` | static |
 //! | `world/<body>/build/…` | fitted vertices, primitives and frames of the build steps ([`build`]) | static, when `paleomech run` builds |
 //!
+//! What never changes is logged once, statically. The per-tick rows go through the
+//! [`RecordBuffer`] resource ([`columns`]): one row per entity per tick, with the components a
+//! `log` call per archetype would record, sent as one chunk per entity when the buffer flushes.
+//!
 //! Timelines: `tick` (sequence, the `Tick` resource), `load_factor_milli` (λ × 1000, see
 //! [`record_load_factor`]) and one per swept coordinate (see [`sweep_timeline`]).
 //!
@@ -28,6 +32,7 @@
 //! ([`convert`]), so Rerun's own glam never meets the engine's.
 
 pub mod build;
+pub mod columns;
 pub mod convert;
 pub mod geometry;
 pub mod record;
@@ -36,10 +41,12 @@ pub mod timelines;
 
 use std::path::PathBuf;
 use std::sync::Mutex;
+use std::time::Duration;
 
 use bevy_ecs::prelude::*;
 use paleomech_engine::ecs::{Plugin, Sim};
 
+pub use columns::{RecordBuffer, Stamp};
 pub use sink::{RERUN_VERSION, RecordError, Recording, RecordingSink, find_on_path, viewer_url};
 pub use timelines::{
     LOAD_FACTOR_TIMELINE, TICK_TIMELINE, clear_timeline, load_factor_sequence,
@@ -123,6 +130,14 @@ impl Plugin for RerunPlugin {
         let Some(recording) = self.recording.lock().ok().and_then(|mut r| r.take()) else {
             return;
         };
+        // A viewer shows the ticks within the SDK's own delay for viewers, 8 ms; a file is
+        // written in few, large chunks.
+        let interval = recording
+            .target()
+            .is_none()
+            .then_some(Duration::from_millis(8));
+        sim.world
+            .insert_resource(RecordBuffer::new(recording.stream().clone(), interval));
         sim.world.insert_resource(RerunRecording {
             recording,
             options: self.options,
@@ -174,15 +189,19 @@ pub struct RecordingSummary {
     pub problems: Vec<String>,
 }
 
-/// Ends the recording of `sim`: removes the [`RerunRecording`] resource, flushes, closes the
-/// sink and renames a file sink's temporary file to its final name. Returns `Ok` with no path
-/// when the sim has no recording (e.g. `--no-recording`).
+/// Ends the recording of `sim`: sends the [`RecordBuffer`]'s rows, removes the
+/// [`RerunRecording`] resource, flushes, closes the sink and renames a file sink's temporary file
+/// to its final name. Returns `Ok` with no path when the sim has no recording (e.g.
+/// `--no-recording`).
 pub fn finish_recording(sim: &mut Sim) -> Result<RecordingSummary, RecordError> {
-    let problems = sim
+    let mut problems = sim
         .world
         .remove_resource::<RecordProblems>()
-        .map(|p| p.0)
         .unwrap_or_default();
+    if let Some(mut buffer) = sim.world.remove_resource::<RecordBuffer>() {
+        buffer.flush(&mut problems);
+    }
+    let problems = problems.0;
     let Some(rec) = sim.world.remove_resource::<RerunRecording>() else {
         return Ok(RecordingSummary {
             path: None,

@@ -1,5 +1,7 @@
-//! The record systems (thin: gather components, call the pure helpers, log) and the archetype
-//! builders they use, which take plain glam data (m, N) and can also be called outside the tick.
+//! The record systems (thin: gather components, call the pure helpers, record) and the row and
+//! archetype builders they use, which take plain glam data (m, N) and can also be called outside
+//! the tick. What never changes is logged once, statically; per-tick data goes into the
+//! [`RecordBuffer`]'s columns, one row per entity per tick.
 
 use bevy_ecs::name::Name;
 use bevy_ecs::prelude::*;
@@ -11,9 +13,10 @@ use re_sdk_types::archetypes::{
     Arrows3D, LineStrips3D, Mesh3D, Points3D, Scalars, TextDocument, TransformAxes3D,
     ViewCoordinates,
 };
-use re_sdk_types::components::{MediaType, Radius};
+use re_sdk_types::components::{Color, MediaType, Position3D, Radius, Scalar, Text};
 
-use crate::convert::{finite, finite_pose, transform, vec3};
+use crate::columns::{RecordBuffer, Stamp};
+use crate::convert::{finite, finite_pose, push_transform, transform, vec3};
 use crate::geometry::{
     ACTIVATION_LEGEND, MetricMesh, SegmentMass, activation_color, body_mesh, centres_of_mass,
     wrap_surface_mesh,
@@ -70,22 +73,6 @@ pub fn mesh_archetype(mesh: &MetricMesh, rgba: [u8; 4]) -> Mesh3D {
         .with_vertex_normals(mesh.normals.iter().map(|n| vec3(*n)))
         .with_triangle_indices(mesh.triangles.iter().copied())
         .with_albedo_factor(rgba)
-}
-
-/// Points at the segment COMs (labelled with the body names) and the whole-body COM.
-pub fn com_archetypes(names: &[&str], segments: &[SegmentMass]) -> (Points3D, Option<Points3D>) {
-    let (coms, whole) = centres_of_mass(segments);
-    let seg = Points3D::new(coms.iter().map(|c| vec3(*c)))
-        .with_labels(names.iter().map(|n| format!("COM {n}")))
-        .with_radii([Radius::new_ui_points(4.0)])
-        .with_colors([[255u8, 200, 0, 255]]);
-    let whole = whole.map(|w| {
-        Points3D::new([vec3(w)])
-            .with_labels(["whole-body COM"])
-            .with_radii([Radius::new_ui_points(7.0)])
-            .with_colors([[255u8, 120, 0, 255]])
-    });
-    (seg, whole)
 }
 
 /// An arrow from `point` along `force` scaled by `metres_per_newton`, labelled with the force in
@@ -200,8 +187,10 @@ fn record_system(
     bodies: Query<(&Name, &Body, &paleomech_engine::ecs::GlobalPose)>,
     joints: Query<(&Name, &Joint)>,
     names: Query<&Name>,
+    mut buffer: ResMut<RecordBuffer>,
     mut problems: ResMut<RecordProblems>,
     mut statics_done: Local<bool>,
+    mut com_labels: Local<Vec<(String, Text)>>,
 ) {
     let stream = rec.recording.stream();
     if !*statics_done {
@@ -217,10 +206,14 @@ fn record_system(
         *statics_done = true;
     }
     stamp(stream, tick.0, &timelines);
+    let mut at = Stamp::new(tick.0, &timelines);
     // The load factor solved this tick (a study combination's, or a load case's).
     if let Some(lambda) = load_factor {
         match load_factor_sequence(lambda.0) {
-            Ok(seq) => stream.set_time_sequence(LOAD_FACTOR_TIMELINE, seq),
+            Ok(seq) => {
+                stream.set_time_sequence(LOAD_FACTOR_TIMELINE, seq);
+                at.set(TimelineName::from_static_str(LOAD_FACTOR_TIMELINE), seq);
+            }
             Err(e) => problems.push(format!("tick {}: {e}", tick.0)),
         }
     }
@@ -235,13 +228,7 @@ fn record_system(
             ));
             continue;
         }
-        log(
-            stream,
-            path(&["world", name.as_str()]),
-            &transform(&pose.0),
-            false,
-            &mut problems,
-        );
+        push_transform(&mut buffer.row(&["world", name.as_str()], &at), &pose.0);
         if body.0.mass > 0.0 && finite(body.0.com) {
             com_names.push(name.as_str());
             segments.push(SegmentMass {
@@ -251,59 +238,134 @@ fn record_system(
             });
         }
     }
-    let (seg, whole) = com_archetypes(&com_names, &segments);
-    log(
-        stream,
-        path(&["world", "com", "segments"]),
-        &seg,
-        false,
-        &mut problems,
-    );
-    if let Some(whole) = whole {
-        log(
-            stream,
-            path(&["world", "com", "whole_body"]),
-            &whole,
-            false,
-            &mut problems,
+    // The labels change only when the bodies do.
+    if !com_labels
+        .iter()
+        .map(|(n, _)| n.as_str())
+        .eq(com_names.iter().copied())
+    {
+        *com_labels = com_names
+            .iter()
+            .map(|n| (n.to_string(), Text::from(format!("COM {n}"))))
+            .collect();
+    }
+    record_coms(&mut buffer, &at, &com_labels, &segments);
+    buffer.flush_due(&mut problems);
+}
+
+/// Rows at `world/com/segments` (the segment COMs, labelled `labels[i].1`) and
+/// `world/com/whole_body` (the whole-body COM, when the total mass is positive): `Points3D`.
+fn record_coms(
+    buffer: &mut RecordBuffer,
+    at: &Stamp,
+    labels: &[(String, Text)],
+    segments: &[SegmentMass],
+) {
+    let (coms, whole) = centres_of_mass(segments);
+    buffer
+        .row(&["world", "com", "segments"], at)
+        .push(
+            Points3D::descriptor_positions(),
+            coms.iter().map(|c| position(*c)),
+        )
+        .push(
+            Points3D::descriptor_labels(),
+            labels.iter().map(|(_, t)| t.clone()),
+        )
+        .push(Points3D::descriptor_radii(), [Radius::new_ui_points(4.0)])
+        .push(
+            Points3D::descriptor_colors(),
+            [Color::from([255u8, 200, 0, 255])],
         );
+    if let Some(w) = whole {
+        buffer
+            .row(&["world", "com", "whole_body"], at)
+            .push(Points3D::descriptor_positions(), [position(w)])
+            .push(
+                Points3D::descriptor_labels(),
+                [Text::from("whole-body COM")],
+            )
+            .push(Points3D::descriptor_radii(), [Radius::new_ui_points(7.0)])
+            .push(
+                Points3D::descriptor_colors(),
+                [Color::from([255u8, 120, 0, 255])],
+            );
     }
 }
 
-/// A muscle's path as a line strip coloured by activation (`None` → grey: not yet known), with
-/// its path points; plus its wrap arcs when it has any.
-pub fn muscle_archetypes(
+fn position(p: DVec3) -> Position3D {
+    Position3D::from(vec3(p))
+}
+
+/// A polyline's points as Rerun `[f32; 3]`.
+fn strip(points: &[DVec3]) -> impl Iterator<Item = [f32; 3]> + '_ {
+    points.iter().map(|p| vec3(*p))
+}
+
+/// One muscle's row at `world/muscles/<name>` (`LineStrips3D`: its path, coloured by
+/// activation, `None` → grey: not yet known, labelled with the name and activation; `Points3D`:
+/// the path points) and, when it wraps, at `world/muscles/<name>/wrap_arcs` (`LineStrips3D`).
+pub fn muscle_rows(
+    buffer: &mut RecordBuffer,
+    at: &Stamp,
     name: &str,
     points: &[DVec3],
     arcs: &[Vec<DVec3>],
     activation: Option<f64>,
-) -> (LineStrips3D, Points3D, Option<LineStrips3D>) {
-    let color = activation_color(activation.unwrap_or(f64::NAN));
-    let label = match activation {
-        Some(a) => format!("{name} (a = {a:.2})"),
-        None => name.to_string(),
-    };
-    let strip = LineStrips3D::new([points.iter().map(|p| vec3(*p)).collect::<Vec<_>>()])
-        .with_colors([color])
-        .with_radii([Radius::new_ui_points(2.5)])
-        .with_labels([label]);
-    let pts = Points3D::new(points.iter().map(|p| vec3(*p)))
-        .with_colors([color])
-        .with_radii([Radius::new_ui_points(3.0)]);
-    let arcs = (!arcs.is_empty()).then(|| {
-        LineStrips3D::new(
-            arcs.iter()
-                .map(|a| a.iter().map(|p| vec3(*p)).collect::<Vec<_>>()),
+) {
+    let color = Color::from(activation_color(activation.unwrap_or(f64::NAN)));
+    let mut row = buffer.row(&["world", "muscles", name], at);
+    // The label changes only with the activation.
+    let label = row.text(
+        activation.map_or(u64::MAX, f64::to_bits),
+        || match activation {
+            Some(a) => format!("{name} (a = {a:.2})"),
+            None => name.to_string(),
+        },
+    );
+    row.push_strips(LineStrips3D::descriptor_strips(), [strip(points)])
+        .push(
+            LineStrips3D::descriptor_radii(),
+            [Radius::new_ui_points(2.5)],
         )
-        .with_colors([color])
-        .with_radii([Radius::new_ui_points(2.5)])
-    });
-    (strip, pts, arcs)
+        .push(LineStrips3D::descriptor_colors(), [color])
+        .push(LineStrips3D::descriptor_labels(), [label])
+        .push(
+            Points3D::descriptor_positions(),
+            points.iter().map(|p| position(*p)),
+        )
+        .push(Points3D::descriptor_radii(), [Radius::new_ui_points(3.0)])
+        .push(Points3D::descriptor_colors(), [color]);
+    drop(row);
+    if !arcs.is_empty() {
+        buffer
+            .row(&["world", "muscles", name, "wrap_arcs"], at)
+            .push_strips(
+                LineStrips3D::descriptor_strips(),
+                arcs.iter().map(|a| strip(a)),
+            )
+            .push(
+                LineStrips3D::descriptor_radii(),
+                [Radius::new_ui_points(2.5)],
+            )
+            .push(LineStrips3D::descriptor_colors(), [color]);
+    }
 }
 
-/// Logs one muscle's geometry and its time series (activation when known; length in m).
+/// A `Scalars` row of one value at the entity of `parts`.
+pub fn scalar_row(buffer: &mut RecordBuffer, at: &Stamp, parts: &[&str], value: f64) {
+    buffer
+        .row(parts, at)
+        .push(Scalars::descriptor_scalars(), [Scalar::from(value)]);
+}
+
+/// Records one muscle's geometry ([`muscle_rows`]) and its time series at `plots/length/<name>`
+/// (m) and, when known, `plots/activation/<name>`; a path with a non-finite point is not
+/// recorded (a problem says so), nor is a non-finite length or activation.
+#[allow(clippy::too_many_arguments)]
 pub fn record_muscle(
-    rec: &RecordingStream,
+    buffer: &mut RecordBuffer,
+    at: &Stamp,
     name: &str,
     points: &[DVec3],
     arcs: &[Vec<DVec3>],
@@ -321,57 +383,27 @@ pub fn record_muscle(
         ));
         return;
     }
-    let (strip, pts, wrap) = muscle_archetypes(name, points, arcs, activation);
-    let entity = path(&["world", "muscles", name]);
-    log(rec, entity.clone(), &strip, false, problems);
-    log(rec, entity.clone(), &pts, false, problems);
-    if let Some(wrap) = wrap {
-        log(
-            rec,
-            entity.join(&path(&["wrap_arcs"])),
-            &wrap,
-            false,
-            problems,
-        );
-    }
+    muscle_rows(buffer, at, name, points, arcs, activation);
     if length.is_finite() {
-        log(
-            rec,
-            path(&["plots", "length", name]),
-            &Scalars::single(length),
-            false,
-            problems,
-        );
+        scalar_row(buffer, at, &["plots", "length", name], length);
     }
     if let Some(a) = activation.filter(|a| a.is_finite()) {
-        log(
-            rec,
-            path(&["plots", "activation", name]),
-            &Scalars::single(a),
-            false,
-            problems,
-        );
+        scalar_row(buffer, at, &["plots", "activation", name], a);
     }
 }
 
-/// Logs a muscle's non-zero moment arms (m) about the named coordinates at
+/// Records a muscle's non-zero moment arms (m) about the named coordinates at
 /// `plots/moment_arm/<muscle>/<coordinate>`; `moment_arms[k]` belongs to `coordinates[k]`.
 pub fn record_moment_arms(
-    rec: &RecordingStream,
+    buffer: &mut RecordBuffer,
+    at: &Stamp,
     muscle: &str,
     coordinates: &[&str],
     moment_arms: &[f64],
-    problems: &mut RecordProblems,
 ) {
     for (coordinate, r) in coordinates.iter().zip(moment_arms) {
         if *r != 0.0 && r.is_finite() {
-            log(
-                rec,
-                path(&["plots", "moment_arm", muscle, coordinate]),
-                &Scalars::single(*r),
-                false,
-                problems,
-            );
+            scalar_row(buffer, at, &["plots", "moment_arm", muscle, coordinate], *r);
         }
     }
 }
@@ -396,17 +428,20 @@ mod muscles {
             Option<&Activation>,
             Option<&MomentArms>,
         )>,
+        mut buffer: ResMut<RecordBuffer>,
         mut problems: ResMut<RecordProblems>,
     ) {
         let stream = rec.recording.stream();
         stamp(stream, tick.0, &timelines);
+        let at = Stamp::new(tick.0, &timelines);
         let coordinates: Vec<&str> = model
             .as_ref()
             .map(|m| m.0.coordinates.iter().map(|c| c.name.as_str()).collect())
             .unwrap_or_default();
         for (name, geometry, activation, arms) in muscles.iter() {
             record_muscle(
-                stream,
+                &mut buffer,
+                &at,
                 name.as_str(),
                 &geometry.points,
                 &geometry.arcs,
@@ -416,14 +451,15 @@ mod muscles {
             );
             if let Some(arms) = arms {
                 record_moment_arms(
-                    stream,
+                    &mut buffer,
+                    &at,
                     name.as_str(),
                     &coordinates,
                     &arms.virtual_work,
-                    &mut problems,
                 );
             }
         }
+        buffer.flush_due(&mut problems);
         if let Some(grf) = grf {
             if !(finite(grf.point) && finite(grf.force)) {
                 problems.push(format!(

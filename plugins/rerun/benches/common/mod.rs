@@ -15,7 +15,9 @@ use paleomech_engine::kinematics::JointType;
 use paleomech_engine::model::{
     Body, Coordinate, CoordinateKind, Joint, MeshRef, MeshUnits, Model, Offset,
 };
-use paleomech_rerun::{RecordProblems, RecordingSink, RerunPlugin, RerunRecording};
+use paleomech_rerun::{
+    RecordBuffer, RecordProblems, RecordingSink, RerunPlugin, RerunRecording, Stamp,
+};
 
 /// Body names, root first.
 pub const NAMES: [&str; 7] = ["pelvis", "femur", "tibia", "tmt", "toe1", "toe2", "toe3"];
@@ -180,19 +182,21 @@ pub fn synthetic_paths(
     }
 }
 
-/// Records the synthetic muscles through the plugin's muscle logger.
+/// Records the synthetic muscles through the plugin's muscle recorder.
 pub fn record_synthetic(
     rec: Res<RerunRecording>,
     tick: Res<Tick>,
     timelines: Res<paleomech_rerun::RecordTimelines>,
     muscles: Query<&SyntheticMuscle>,
+    mut buffer: ResMut<RecordBuffer>,
     mut problems: ResMut<RecordProblems>,
 ) {
-    let stream = rec.recording.stream();
-    paleomech_rerun::record::stamp(stream, tick.0, &timelines);
+    paleomech_rerun::record::stamp(rec.recording.stream(), tick.0, &timelines);
+    let at = Stamp::new(tick.0, &timelines);
     for m in &muscles {
         paleomech_rerun::record::record_muscle(
-            stream,
+            &mut buffer,
+            &at,
             &m.name,
             &m.points,
             std::slice::from_ref(&m.arc),
@@ -201,6 +205,7 @@ pub fn record_synthetic(
             &mut problems,
         );
     }
+    buffer.flush_due(&mut problems);
 }
 
 pub fn build(mesh: &Path, sink: Option<PathBuf>) -> Sim {
