@@ -2,8 +2,9 @@
 //! component columns ([`RecordBuffer::row`]), and the buffer sends each entity's rows as one
 //! Rerun chunk (`RecordingStream::send_columns`) when it flushes: when it holds [`MAX_BYTES`] of
 //! values, when the recording finishes and, for a viewer, every [`RecordBuffer::interval`] of
-//! wall time (8 ms, the SDK's own delay for viewers). A file gets few, large chunks: the SDK's
-//! encoder has a cost per chunk (schema, footer entry) that showed in the profile.
+//! wall time (8 ms, the SDK's `LOW_LATENCY` delay for live viewers). A file gets few, large
+//! chunks: the SDK's encoder has a cost per chunk (schema, footer entry) that showed in the
+//! profile.
 //!
 //! A row holds the same components, values and timelines that one `log` call per archetype
 //! would have recorded at that tick (the archetypes' own descriptors and serialisation, applied
