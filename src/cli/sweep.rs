@@ -9,7 +9,7 @@ use std::rc::Rc;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use paleomech_engine::scene::ParamSpec;
-use paleomech_engine::scene::{SceneIo, load_scene_with_params};
+use paleomech_engine::scene::{SceneIo, with_scene_source_with_params};
 use paleomech_engine::sweep::SampleEvaluator;
 use paleomech_engine::sweep::{Design, Plan};
 use paleomech_engine::sweep::{SampleOutcome, run_rows, scene_hash, shard_rows, summarise_sweep};
@@ -117,6 +117,10 @@ pub fn sweep_command(args: &SweepArgs) -> Result<(), CliError> {
 /// A sweep laid out: the scene, its varied parameters, plan and combinations.
 struct Setup {
     scene_path: PathBuf,
+    /// The script file, its folder and its text (read once; every sample runs this text).
+    file: PathBuf,
+    dir: PathBuf,
+    text: String,
     hash: String,
     params: Vec<ParamSpec>,
     plan: Plan,
@@ -200,6 +204,8 @@ fn setup(a: &SweepRunArgs) -> Result<Setup, CliError> {
     let text = std::fs::read(&scene.file)
         .map_err(|e| CliError::user(format!("cannot read {}: {e}", scene.file.display())))?;
     let hash = scene_hash(&text);
+    let text = String::from_utf8(text)
+        .map_err(|e| CliError::user(format!("cannot read {}: {e}", scene.file.display())))?;
     let (params, design) = if a.design == "grid" || !a.grid.is_empty() {
         let (p, l) = parse_grid(&a.grid, &scene.params)?;
         (p, Design::parse(&a.design, Some(l)))
@@ -258,6 +264,9 @@ fn setup(a: &SweepRunArgs) -> Result<Setup, CliError> {
     });
     Ok(Setup {
         scene_path,
+        file: scene.file.clone(),
+        dir: scene.dir.clone(),
+        text,
         hash,
         params,
         plan,
@@ -276,18 +285,25 @@ fn evaluate_rows(s: &Setup, rows: std::ops::Range<usize>) -> Vec<SampleOutcome> 
         ProgressStyle::with_template("{bar:40} {pos}/{len} samples, {per_sec}, ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    thread_local! {
+        // One reader per thread, so that the thread's cached scene engine serves every sample.
+        static IO: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
+    }
     let out = run_rows(&s.params, &s.plan, rows, &s.combinations, |overrides| {
-        let io: Rc<dyn SceneIo> = Rc::new(paleomech_osim::OsimSceneIo);
-        let scene = load_scene_with_params(&s.scene_path, Some(io), overrides)
+        let io = IO.with(Rc::clone);
+        let r =
+            with_scene_source_with_params(&s.file, &s.dir, &s.text, Some(io), overrides, |scene| {
+                let spec = scene.study.as_ref().ok_or("the scene lost its study")?;
+                let r = match &evaluator {
+                    Some(e) => e.evaluate(&scene.model, spec),
+                    None => SampleEvaluator::new(&scene.model, spec, &s.combinations)
+                        .evaluate(&scene.model, spec),
+                };
+                bar.inc(1);
+                r.map_err(|e| e.to_string())
+            })
             .map_err(|e| e.to_string())?;
-        let spec = scene.study.as_ref().ok_or("the scene lost its study")?;
-        let r = match &evaluator {
-            Some(e) => e.evaluate(&scene.model, spec),
-            None => SampleEvaluator::new(&scene.model, spec, &s.combinations)
-                .evaluate(&scene.model, spec),
-        };
-        bar.inc(1);
-        r.map_err(|e| e.to_string())
+        r
     });
     bar.finish_and_clear();
     out

@@ -239,45 +239,45 @@ impl StaticProblem {
             n,
             self.tau_per_load.len(),
         )?;
+        // The messages are formatted only for a failing check.
         for (j, row) in self.moment_arms.iter().enumerate() {
-            dim(
-                &format!(
-                    "moment_arms row of coordinate '{}' (one per muscle)",
-                    self.coordinates[j]
-                ),
-                m,
-                row.len(),
-            )?;
-            for (i, &r) in row.iter().enumerate() {
-                finite(
+            if row.len() != m {
+                dim(
                     &format!(
+                        "moment_arms row of coordinate '{}' (one per muscle)",
+                        self.coordinates[j]
+                    ),
+                    m,
+                    row.len(),
+                )?;
+            }
+            for (i, &r) in row.iter().enumerate() {
+                finite_with(r, || {
+                    format!(
                         "moment arm of muscle '{}' about coordinate '{}'",
                         self.muscles[i], self.coordinates[j]
-                    ),
-                    r,
-                )?;
+                    )
+                })?;
             }
         }
         for (i, &f) in self.fmax.iter().enumerate() {
-            let what = format!("Fmax of muscle '{}'", self.muscles[i]);
-            finite(&what, f)?;
+            let what = || format!("Fmax of muscle '{}'", self.muscles[i]);
+            finite_with(f, what)?;
             if f <= 0.0 {
                 return Err(OptimizeError::OutOfRange {
-                    what,
+                    what: what(),
                     value: f,
                     requirement: "must be > 0 N; remove the muscle or give it a strength".into(),
                 });
             }
         }
         for j in 0..n {
-            finite(
-                &format!("tau_fixed of coordinate '{}'", self.coordinates[j]),
-                self.tau_fixed[j],
-            )?;
-            finite(
-                &format!("tau_per_load of coordinate '{}'", self.coordinates[j]),
-                self.tau_per_load[j],
-            )?;
+            finite_with(self.tau_fixed[j], || {
+                format!("tau_fixed of coordinate '{}'", self.coordinates[j])
+            })?;
+            finite_with(self.tau_per_load[j], || {
+                format!("tau_per_load of coordinate '{}'", self.coordinates[j])
+            })?;
         }
         for r in &self.reserves {
             if r.coordinate >= n {
@@ -287,30 +287,30 @@ impl StaticProblem {
                     n,
                 });
             }
-            let what = format!("optimal_force of reserve '{}'", r.name);
-            finite(&what, r.optimal_force)?;
+            let what = || format!("optimal_force of reserve '{}'", r.name);
+            finite_with(r.optimal_force, what)?;
             if r.optimal_force <= 0.0 {
                 return Err(OptimizeError::OutOfRange {
-                    what,
+                    what: what(),
                     value: r.optimal_force,
                     requirement: "must be > 0".into(),
                 });
             }
-            let what = format!("cost_weight of reserve '{}'", r.name);
-            finite(&what, r.cost_weight)?;
+            let what = || format!("cost_weight of reserve '{}'", r.name);
+            finite_with(r.cost_weight, what)?;
             if r.cost_weight < 0.0 {
                 return Err(OptimizeError::OutOfRange {
-                    what,
+                    what: what(),
                     value: r.cost_weight,
                     requirement: "must be ≥ 0".into(),
                 });
             }
             if let Some(b) = r.bound {
-                let what = format!("bound of reserve '{}'", r.name);
-                finite(&what, b)?;
+                let what = || format!("bound of reserve '{}'", r.name);
+                finite_with(b, what)?;
                 if b < 0.0 {
                     return Err(OptimizeError::OutOfRange {
-                        what,
+                        what: what(),
                         value: b,
                         requirement: "must be ≥ 0 (it limits |τ|); use None for unbounded".into(),
                     });
@@ -410,6 +410,18 @@ impl StaticProblem {
             res[r.coordinate] += t;
         }
         Ok(res)
+    }
+}
+
+/// [`finite`] with the name of the value formatted only when it is not finite.
+fn finite_with(value: f64, what: impl FnOnce() -> String) -> Result<(), OptimizeError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(OptimizeError::NotFinite {
+            what: what(),
+            value,
+        })
     }
 }
 

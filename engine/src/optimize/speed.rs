@@ -115,7 +115,29 @@ pub struct BirdsModel {
     stride_length: StrideCoefficients,
     vertical_grf: VerticalGrf,
     peak_inversion_range: Range,
+    #[serde(skip)]
+    derived: Derived,
 }
+
+/// What the coefficients give whatever the speed, computed on first use: the peak vertical GRF
+/// (BW) at both ends of the inversion range, and each harmonic's sine at every point of the
+/// peak search's grid. It depends on the coefficients only, so models with the same
+/// coefficients compare equal whether or not it has been computed.
+#[derive(Debug, Clone, Default)]
+struct Derived {
+    peak_range: std::sync::OnceLock<(f64, f64)>,
+    /// `sin(n π phase)` at grid point i of [`PEAK_GRID`], harmonic k: index `i * harmonics + k`.
+    grid_sines: std::sync::OnceLock<Vec<f64>>,
+}
+
+impl PartialEq for Derived {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// Intervals of the grid over stance on which [`BirdsModel::peak_vertical_grf`] looks for maxima.
+const PEAK_GRID: usize = 400;
 
 /// The coefficient file bundled with the engine.
 const BUNDLED: &str = include_str!("../../data/birds_speed_model.json");
@@ -171,7 +193,9 @@ fn check(what: &str, value: f64, positive: bool) -> Result<(), SpeedError> {
 impl BirdsModel {
     /// The model with the coefficients bundled in `engine/data/birds_speed_model.json`.
     pub fn bundled() -> Result<Self, SpeedError> {
-        Self::from_json(BUNDLED)
+        static PARSED: std::sync::OnceLock<Result<BirdsModel, SpeedError>> =
+            std::sync::OnceLock::new();
+        PARSED.get_or_init(|| Self::from_json(BUNDLED)).clone()
     }
 
     /// Parses a coefficient file with the layout of the bundled one.
@@ -190,7 +214,22 @@ impl BirdsModel {
                 "need 0 < u_min < u_max and gravity > 0".into(),
             ));
         }
+        // Computed here, so that copies of the model share it.
+        m.peak_range()?;
         Ok(m)
+    }
+
+    /// The peak vertical GRF (BW) at both ends of the inversion range (computed once).
+    fn peak_range(&self) -> Result<(f64, f64), SpeedError> {
+        if let Some(f) = self.derived.peak_range.get() {
+            return Ok(*f);
+        }
+        let r = &self.peak_inversion_range;
+        let f = (
+            self.peak_vertical_grf(r.u_min)?.0,
+            self.peak_vertical_grf(r.u_max)?.0,
+        );
+        Ok(*self.derived.peak_range.get_or_init(|| f))
     }
 
     /// Whether the data file says its coefficients were checked against the original paper.
@@ -268,9 +307,30 @@ impl BirdsModel {
                 .map(|(n, a)| a * (n * std::f64::consts::PI * phase).sin())
                 .sum()
         };
-        const N: usize = 400;
+        const N: usize = PEAK_GRID;
         let h = 1.0 / N as f64;
-        let f: Vec<f64> = (0..=N).map(|i| grf(i as f64 * h)).collect();
+        // On the grid the sines do not depend on u: taken from a table of the same expressions,
+        // summed in the same order as `grf`, so the same bits.
+        let k = amplitudes.len();
+        let sines = self.derived.grid_sines.get_or_init(|| {
+            (0..=N)
+                .flat_map(|i| {
+                    let phase = i as f64 * h;
+                    amplitudes
+                        .iter()
+                        .map(move |(n, _)| (n * std::f64::consts::PI * phase).sin())
+                })
+                .collect()
+        });
+        let f: Vec<f64> = (0..=N)
+            .map(|i| {
+                amplitudes
+                    .iter()
+                    .zip(&sines[i * k..(i + 1) * k])
+                    .map(|((_, a), s)| a * s)
+                    .sum()
+            })
+            .collect();
         let golden = |mut a: f64, mut b: f64| -> (f64, f64) {
             let g = 0.5 * (5f64.sqrt() - 1.0);
             let mut c = b - g * (b - a);
@@ -316,8 +376,7 @@ impl BirdsModel {
     pub fn dimensionless_speed_for_peak(&self, peak_bw: f64) -> Result<f64, SpeedError> {
         check("peak vertical GRF (BW)", peak_bw, true)?;
         let r = &self.peak_inversion_range;
-        let f_lo = self.peak_vertical_grf(r.u_min)?.0;
-        let f_hi = self.peak_vertical_grf(r.u_max)?.0;
+        let (f_lo, f_hi) = self.peak_range()?;
         if peak_bw < f_lo || peak_bw > f_hi {
             return Err(SpeedError::OutOfRange {
                 peak_bw,

@@ -29,7 +29,7 @@ use crate::paths::wrap::{
 use super::options::{Options, number, numbers};
 
 /// What the script has declared so far.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct SceneBuilder {
     /// The scene folder: every asset path is relative to it and may not leave it.
     pub dir: PathBuf,

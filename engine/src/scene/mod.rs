@@ -7,6 +7,7 @@ pub(crate) mod diagnostics;
 pub(crate) mod mass_api;
 pub(crate) mod options;
 pub(crate) mod param_api;
+mod resume;
 pub(crate) mod rom_api;
 pub(crate) mod script;
 pub(crate) mod segment_mass_api;
@@ -23,5 +24,8 @@ pub use segment_mass_api::*;
 pub use study_api::*;
 
 pub use diagnostics::{SceneError, SceneProblem};
-pub use script::{Scene, load_scene, load_scene_source, load_scene_with, load_scene_with_params};
+pub use script::{
+    Scene, load_scene, load_scene_source, load_scene_with, load_scene_with_params,
+    with_scene_source_with_params,
+};
 pub use study_api::SceneIo;

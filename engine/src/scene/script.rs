@@ -15,6 +15,7 @@ use crate::model::{self, Model, SourcePos};
 
 use super::api::{SceneBuilder, register};
 use super::diagnostics::{SceneError, SceneProblem};
+use super::resume::{CompiledScript, Run};
 use super::study_api::{SceneIo, register_study};
 use crate::optimize::study::StudySpec;
 
@@ -64,14 +65,16 @@ fn sandboxed_engine(builder: Rc<RefCell<SceneBuilder>>, io: Option<Rc<dyn SceneI
 
 /// A sandboxed engine with the API registered around one builder, and the scripts it compiled:
 /// kept per thread so that loading the same scene again (a sweep sample, a sensitivity run)
-/// neither registers the API nor parses the script again. Each run starts from a fresh
-/// [`SceneBuilder`] and a fresh Rhai scope, so nothing carries over between loads.
+/// neither registers the API nor parses the script again, and a load with overrides resumes
+/// where the first overridden parameter is declared (`super::resume`). Each run starts from a
+/// fresh [`SceneBuilder`] and a fresh Rhai scope (or copies of the state at the resume point),
+/// so nothing carries over between loads.
 struct SceneRunner {
     engine: Engine,
     builder: Rc<RefCell<SceneBuilder>>,
     io: Option<Rc<dyn SceneIo>>,
-    /// Compiled scripts by source text (at most [`MAX_CACHED_SCRIPTS`]).
-    scripts: Vec<(String, rhai::AST)>,
+    /// Compiled scripts (at most [`MAX_CACHED_SCRIPTS`]).
+    scripts: Vec<CompiledScript>,
 }
 
 /// How many compiled scripts a thread keeps (the oldest is dropped first).
@@ -101,46 +104,79 @@ impl SceneRunner {
         }
     }
 
-    /// Runs `text` on `fresh` and returns the builder's final state.
-    fn run(&mut self, text: &str, fresh: SceneBuilder) -> Result<SceneBuilder, Box<EvalAltResult>> {
-        let k = match self.scripts.iter().position(|(t, _)| t == text) {
+    /// Runs `text` for a scene in `dir` with `overrides` (see [`CompiledScript::run`]).
+    fn run(
+        &mut self,
+        text: &str,
+        dir: &Path,
+        overrides: &BTreeMap<String, f64>,
+        lend: bool,
+    ) -> Result<Run, Box<EvalAltResult>> {
+        let k = match self.scripts.iter().position(|s| s.text == text) {
             Some(k) => k,
             None => {
-                let ast = self.engine.compile(text)?;
+                let compiled = CompiledScript::new(&self.engine, text)?;
                 if self.scripts.len() == MAX_CACHED_SCRIPTS {
                     self.scripts.remove(0);
                 }
-                self.scripts.push((text.to_string(), ast));
+                self.scripts.push(compiled);
                 self.scripts.len() - 1
             }
         };
-        *self.builder.borrow_mut() = fresh;
-        let outcome = self.engine.run_ast(&self.scripts[k].1);
-        let done = std::mem::take(&mut *self.builder.borrow_mut());
-        outcome.map(|()| done)
+        let valid = |m: &Model| {
+            let mut m = m.clone();
+            name_model(&mut m, dir);
+            model::validate(&m).is_empty()
+        };
+        self.scripts[k].run(&self.engine, &self.builder, dir, overrides, lend, valid)
     }
 }
 
-/// Runs the script `text` with the builder `fresh` on this thread's cached engine (built on
-/// first use, or again when `io` is another reader); a nested load on the same thread (while
-/// the cached engine is busy) gets an engine of its own. Returns the builder after the script.
+/// Runs the script `text` for a scene in `dir` with `overrides` on this thread's cached engine
+/// (built on first use, or again when `io` is another reader); a nested load on the same thread
+/// (while the cached engine is busy) gets an engine of its own. Returns the builder after the
+/// script.
 fn run_script(
     text: &str,
-    fresh: SceneBuilder,
+    dir: &Path,
+    overrides: &BTreeMap<String, f64>,
     io: Option<Rc<dyn SceneIo>>,
-) -> Result<SceneBuilder, Box<EvalAltResult>> {
+    lend: bool,
+) -> Result<Run, Box<EvalAltResult>> {
     RUNNER.with(|cell| match cell.try_borrow_mut() {
         Ok(mut slot) => {
             if !slot.as_ref().is_some_and(|r| same_io(&r.io, &io)) {
                 *slot = Some(SceneRunner::new(io));
             }
             match slot.as_mut() {
-                Some(runner) => runner.run(text, fresh),
-                None => SceneRunner::new(None).run(text, fresh),
+                Some(runner) => runner.run(text, dir, overrides, lend),
+                None => SceneRunner::new(None).run(text, dir, overrides, false),
             }
         }
-        Err(_) => SceneRunner::new(io).run(text, fresh),
+        Err(_) => SceneRunner::new(io).run(text, dir, overrides, false),
     })
+}
+
+/// Gives a model lent by [`run_script`] back to this thread's compiled `text`.
+fn give_back(text: &str, dir: &Path, model: Model) {
+    RUNNER.with(|cell| {
+        if let Ok(mut slot) = cell.try_borrow_mut()
+            && let Some(runner) = slot.as_mut()
+            && let Some(script) = runner.scripts.iter_mut().find(|s| s.text == text)
+        {
+            script.give_back(dir, model);
+        }
+    });
+}
+
+/// Names an unnamed model after its scene folder (else "scene").
+fn name_model(model: &mut Model, dir: &Path) {
+    if model.name.is_empty() {
+        model.name = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scene".into());
+    }
 }
 
 /// Loads `path` (a scene folder containing `scene.rhai`, or a `.rhai` file) without external
@@ -206,13 +242,45 @@ pub fn load_scene_source_with_params(
     io: Option<Rc<dyn SceneIo>>,
     overrides: &BTreeMap<String, f64>,
 ) -> Result<Scene, SceneError> {
-    let fresh = SceneBuilder {
-        dir: dir.to_path_buf(),
-        param_overrides: overrides.clone(),
-        ..SceneBuilder::default()
-    };
+    load_source(file, dir, text, io, overrides, false).map(|(scene, _)| scene)
+}
+
+/// [`load_scene_source_with_params`] for a caller that needs the scene only while `f` runs (a
+/// sweep sample): the scene is the same, but a load that resumes the script where the first
+/// overridden parameter is declared may lend `f` the model this thread kept at that point
+/// instead of a copy, and takes it back afterwards.
+pub fn with_scene_source_with_params<R>(
+    file: &Path,
+    dir: &Path,
+    text: &str,
+    io: Option<Rc<dyn SceneIo>>,
+    overrides: &BTreeMap<String, f64>,
+    f: impl FnOnce(&Scene) -> R,
+) -> Result<R, SceneError> {
+    let (scene, lent) = load_source(file, dir, text, io, overrides, true)?;
+    let out = f(&scene);
+    if lent {
+        give_back(text, dir, scene.model);
+    }
+    Ok(out)
+}
+
+/// The scene of `text` with `overrides`, and whether its model is lent (see
+/// [`with_scene_source_with_params`]).
+fn load_source(
+    file: &Path,
+    dir: &Path,
+    text: &str,
+    io: Option<Rc<dyn SceneIo>>,
+    overrides: &BTreeMap<String, f64>,
+    lend: bool,
+) -> Result<(Scene, bool), SceneError> {
     let error = |problems| SceneError::new(file.to_path_buf(), text.to_string(), problems);
-    let builder = run_script(text, fresh, io).map_err(|e| error(vec![script_problem(&e)]))?;
+    let Run {
+        builder,
+        valid,
+        lent,
+    } = run_script(text, dir, overrides, io, lend).map_err(|e| error(vec![script_problem(&e)]))?;
     let SceneBuilder {
         mut model,
         study,
@@ -238,14 +306,12 @@ pub fn load_scene_source_with_params(
             ),
         ));
     }
-    let fallback = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scene".into());
-    if model.name.is_empty() {
-        model.name = fallback;
-    }
-    let issues = model::validate(&model);
+    name_model(&mut model, dir);
+    let issues = if valid {
+        Vec::new()
+    } else {
+        model::validate(&model)
+    };
     if !issues.is_empty() {
         return Err(error(
             issues
@@ -257,7 +323,7 @@ pub fn load_scene_source_with_params(
                 .collect(),
         ));
     }
-    Ok(Scene {
+    let scene = Scene {
         name: model.name.clone(),
         dir: dir.to_path_buf(),
         file: file.to_path_buf(),
@@ -265,7 +331,8 @@ pub fn load_scene_source_with_params(
         study,
         build,
         params,
-    })
+    };
+    Ok((scene, lent))
 }
 
 /// The message and position of a script error (syntax, runtime, limit exceeded).

@@ -48,7 +48,7 @@ pub trait SceneIo {
 }
 
 /// A study being declared.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct StudyDraft {
     /// Set by `ground_contact`: the contact body's name and the contact point in its frame, m.
     pub contact: Option<(String, DVec3)>,

@@ -14,28 +14,71 @@ use crate::optimize::study::{
 /// `spec` restricted to the postures and variants that `combinations` ("posture/variant") name,
 /// for a sweep sample (see the module docs).
 pub fn sample_spec(spec: &StudySpec, combinations: &[String]) -> StudySpec {
-    let mut s = spec.clone();
     let (p, v): (Vec<&str>, Vec<&str>) = combinations
         .iter()
         .filter_map(|c| c.split_once('/'))
         .unzip();
-    s.postures.retain(|x| p.contains(&x.name.as_str()));
-    s.variants.retain(|x| v.contains(&x.name.as_str()));
-    s.bisection_cross_check = false;
-    if !s
-        .variants
+    // Field by field, so that the postures and variants left out are not copied.
+    let StudySpec {
+        contact_body,
+        contact_point,
+        postures,
+        variants,
+        reserves,
+        hip_height,
+        gravity,
+        extensor_joints,
+        extensor_muscles,
+        mtp_coordinate,
+        excursion,
+        bisection_cross_check: _,
+    } = spec;
+    let variants: Vec<_> = variants
+        .iter()
+        .filter(|x| v.contains(&x.name.as_str()))
+        .cloned()
+        .collect();
+    let excursion = if variants
         .iter()
         .any(|x| matches!(x.fmax, FmaxSource::SellersOnModel(_)))
     {
-        s.excursion = None;
+        excursion.clone()
+    } else {
+        None
+    };
+    StudySpec {
+        contact_body: contact_body.clone(),
+        contact_point: *contact_point,
+        postures: postures
+            .iter()
+            .filter(|x| p.contains(&x.name.as_str()))
+            .cloned()
+            .collect(),
+        variants,
+        reserves: reserves.clone(),
+        hip_height: *hip_height,
+        gravity: *gravity,
+        extensor_joints: extensor_joints.clone(),
+        extensor_muscles: extensor_muscles.clone(),
+        mtp_coordinate: mtp_coordinate.clone(),
+        excursion,
+        bisection_cross_check: false,
     }
-    s
 }
 
 fn without_variants(spec: &StudySpec) -> StudySpec {
     let mut s = spec.clone();
     s.variants.clear();
     s
+}
+
+/// Whether `s` equals `without_variants` (a spec without variants) but for its variants,
+/// without copying `s`.
+fn same_but_variants(without_variants: &StudySpec, s: &mut StudySpec) -> bool {
+    let variants = std::mem::take(&mut s.variants);
+    let same = *without_variants == *s;
+    s.variants = variants;
+    same
 }
 
 /// Evaluates sweep samples of one scene.
@@ -62,9 +105,9 @@ impl SampleEvaluator {
     /// The study of one sample's scene (`model`, `spec`): reusing the nominal postures when only
     /// strengths changed, else the whole study through the schedule.
     pub fn evaluate(&self, model: &Model, spec: &StudySpec) -> Result<StudyResults, StudyError> {
-        let s = sample_spec(spec, &self.combinations);
+        let mut s = sample_spec(spec, &self.combinations);
         match &self.nominal {
-            Some((m, n, prepared)) if m == model && *n == without_variants(&s) => {
+            Some((m, n, prepared)) if m == model && same_but_variants(n, &mut s) => {
                 solve_prepared(model, &s, prepared)
             }
             _ => run_study(model, &s),
