@@ -291,19 +291,17 @@ fn evaluate_rows(s: &Setup, rows: std::ops::Range<usize>) -> Vec<SampleOutcome> 
     }
     let out = run_rows(&s.params, &s.plan, rows, &s.combinations, |overrides| {
         let io = IO.with(Rc::clone);
-        let r =
-            with_scene_source_with_params(&s.file, &s.dir, &s.text, Some(io), overrides, |scene| {
-                let spec = scene.study.as_ref().ok_or("the scene lost its study")?;
-                let r = match &evaluator {
-                    Some(e) => e.evaluate(&scene.model, spec),
-                    None => SampleEvaluator::new(&scene.model, spec, &s.combinations)
-                        .evaluate(&scene.model, spec),
-                };
-                bar.inc(1);
-                r.map_err(|e| e.to_string())
-            })
-            .map_err(|e| e.to_string())?;
-        r
+        with_scene_source_with_params(&s.file, &s.dir, &s.text, Some(io), overrides, |scene| {
+            let spec = scene.study.as_ref().ok_or("the scene lost its study")?;
+            let r = match &evaluator {
+                Some(e) => e.evaluate(&scene.model, spec),
+                None => SampleEvaluator::new(&scene.model, spec, &s.combinations)
+                    .evaluate(&scene.model, spec),
+            };
+            bar.inc(1);
+            r.map_err(|e| e.to_string())
+        })
+        .map_err(|e| e.to_string())?
     });
     bar.finish_and_clear();
     out

@@ -387,7 +387,7 @@ let note = |x| seen.push(x);
 "#;
         let text = scene(
             1.0,
-            &format!("note.call(s);\nbody(\"b\", #{{ mass: seen.len().to_float() }});"),
+            "note.call(s);\nbody(\"b\", #{ mass: seen.len().to_float() });",
         )
         .replace("print(\"prefix\");", shared);
         for v in [1.5, 2.5, 1.5] {
