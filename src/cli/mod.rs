@@ -12,7 +12,7 @@ mod moment_arms;
 mod motion;
 mod output;
 mod playback;
-mod record;
+pub mod record;
 pub mod rom;
 mod run;
 mod sensitivity;

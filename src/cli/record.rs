@@ -16,12 +16,14 @@ use glam::DAffine3;
 use paleomech_engine::ecs::Sim;
 use paleomech_engine::model::build_tree;
 use paleomech_engine::model::{CoordinateKind, Model};
-use paleomech_rerun::convert::{finite_pose, transform, vec3};
+use paleomech_rerun::convert::{finite_pose, push_transform, vec3};
 use paleomech_rerun::record::{log, path};
 use paleomech_rerun::{
-    RecordProblems, Recording, RecordingSink, RerunPlugin, RerunRecording, finish_recording,
+    RecordBuffer, RecordProblems, Recording, RecordingSink, RerunPlugin, RerunRecording, Stamp,
+    finish_recording,
 };
 use re_sdk_types::archetypes::{LineStrips3D, Scalars, TransformAxes3D};
+use re_sdk_types::components::Scalar;
 
 use super::CliError;
 use paleomech_rapier::CombinationReplay;
@@ -108,19 +110,17 @@ pub fn record_replays(
         .filter(|k| !model.coordinates[*k].locked)
         .collect();
     let rec = recording.stream();
+    // Per-sample rows go into columns (one chunk per entity, as the study ticks are sent);
+    // the static body axes are logged once per replay.
+    let mut buffer = RecordBuffer::new(rec.clone(), None);
     let mut samples = 0;
-    // Only the replay timeline on what follows: clear the tick and load-factor stamps.
-    rec.reset_time();
     for r in replays {
         let root = ["replay", r.posture.as_str(), r.variant.as_str()];
-        let body_path = |b: usize| {
-            let name = model.bodies[b - 1].name.as_str();
-            path(&[root[0], root[1], root[2], name])
-        };
         for b in 1..=model.bodies.len() {
+            let name = model.bodies[b - 1].name.as_str();
             log(
                 rec,
-                body_path(b),
+                path(&[root[0], root[1], root[2], name]),
                 &TransformAxes3D::new(REPLAY_AXIS_LENGTH),
                 true,
                 problems,
@@ -137,7 +137,6 @@ pub fn record_replays(
                 ));
                 continue;
             }
-            rec.set_time_sequence(REPLAY_TIMELINE, (t * 1e6).round() as i64);
             let poses: Vec<DAffine3> = tree.poses(q);
             if !poses.iter().all(finite_pose) {
                 problems.push(format!(
@@ -146,20 +145,22 @@ pub fn record_replays(
                 ));
                 continue;
             }
+            let at = Stamp::single(REPLAY_TIMELINE, (t * 1e6).round() as i64);
             for (b, pose) in poses.iter().enumerate().skip(1) {
-                log(rec, body_path(b), &transform(pose), false, problems);
+                let name = model.bodies[b - 1].name.as_str();
+                push_transform(
+                    &mut buffer.row(&[root[0], root[1], root[2], name], &at),
+                    pose,
+                );
             }
-            let strips: Vec<[[f32; 3]; 2]> = joints
-                .iter()
-                .map(|&(p, c)| [vec3(poses[p].translation), vec3(poses[c].translation)])
-                .collect();
-            log(
-                rec,
-                path(&[root[0], root[1], root[2], "skeleton"]),
-                &LineStrips3D::new(strips),
-                false,
-                problems,
-            );
+            buffer
+                .row(&[root[0], root[1], root[2], "skeleton"], &at)
+                .push_strips(
+                    LineStrips3D::descriptor_strips(),
+                    joints
+                        .iter()
+                        .map(|&(p, c)| [vec3(poses[p].translation), vec3(poses[c].translation)]),
+                );
             for &k in &moving {
                 let c = &model.coordinates[k];
                 let d = q[k] - q_start[k];
@@ -167,17 +168,15 @@ pub fn record_replays(
                     CoordinateKind::Rotational => d.to_degrees(),
                     CoordinateKind::Translational => d,
                 };
-                log(
-                    rec,
-                    path(&["plots", "replay", root[1], root[2], c.name.as_str()]),
-                    &Scalars::single(shown),
-                    false,
-                    problems,
-                );
+                buffer
+                    .row(&["plots", "replay", root[1], root[2], c.name.as_str()], &at)
+                    .push(Scalars::descriptor_scalars(), [Scalar::from(shown)]);
             }
+            buffer.flush_due(problems);
             samples += 1;
         }
     }
+    buffer.flush(problems);
     rec.reset_time();
     samples
 }

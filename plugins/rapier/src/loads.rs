@@ -2,7 +2,7 @@
 //! replay (muscles, reserves, GRF, gravity) and the generalised forces they exert.
 
 use glam::{DAffine3, DVec3};
-use paleomech_engine::kinematics::KinematicTree;
+use paleomech_engine::kinematics::{AffineDerivative, KinematicTree};
 use paleomech_engine::loads::gravity_generalised;
 use paleomech_engine::model::Model;
 use paleomech_engine::optimize::StaticProblem;
@@ -163,8 +163,11 @@ impl HeldActuation {
                 .point_forces
                 .push((b, poses[b].transform_point3(p), f));
         }
+        // One set of pose partials for every wrench at this pose, computed when first needed.
+        let partials_cell = std::cell::OnceCell::new();
+        let partials = || partials_cell.get_or_init(|| tree.pose_partials(q, &poses));
         for &(k, tau) in &self.reserves {
-            if let Some(w) = coordinate_wrench(model, tree, q, k, tau) {
+            if let Some(w) = coordinate_wrench_at(model, tree, &poses, partials(), k, tau) {
                 loads.extend(w);
             }
         }
@@ -184,7 +187,7 @@ impl HeldActuation {
         }
         for (k, tau) in extra.into_iter().enumerate() {
             if tau != 0.0
-                && let Some(w) = coordinate_wrench(model, tree, q, k, tau)
+                && let Some(w) = coordinate_wrench_at(model, tree, &poses, partials(), k, tau)
             {
                 loads.extend(w);
             }
@@ -289,6 +292,22 @@ pub fn coordinate_wrench(
     k: usize,
     tau: f64,
 ) -> Option<AppliedLoads> {
+    let poses = tree.poses(q);
+    let partials = tree.pose_partials(q, &poses);
+    coordinate_wrench_at(model, tree, &poses, &partials, k, tau)
+}
+
+/// [`coordinate_wrench`] with the body poses (`tree.poses(q)`) and their partials
+/// (`tree.pose_partials(q, poses)`) already computed, so that several wrenches at one pose share
+/// them: the same arithmetic, hence the same result to the last bit.
+fn coordinate_wrench_at(
+    model: &Model,
+    tree: &KinematicTree,
+    poses: &[DAffine3],
+    partials: &[Vec<AffineDerivative>],
+    k: usize,
+    tau: f64,
+) -> Option<AppliedLoads> {
     let (_, tj) = tree
         .joints()
         .find(|(_, tj)| tj.transform.coordinates().contains(&k))?;
@@ -300,12 +319,10 @@ pub fn coordinate_wrench(
         .filter(|c| !model.coordinates[*c].locked && !dependent.contains(c))
         .collect();
     let row = own.iter().position(|c| *c == k)?;
-    let poses = tree.poses(q);
-    let partials = tree.pose_partials(q, &poses);
     // Row j: twist (ω, velocity of the point at the ground origin) of the child per unit q̇_j.
     let mut xi = DMatrix::zeros(own.len(), 6);
     for (j, &c) in own.iter().enumerate() {
-        let (w, v) = body_twist(&poses, &partials, tj.child, c);
+        let (w, v) = body_twist(poses, partials, tj.child, c);
         let v_o = v - w.cross(poses[tj.child].translation);
         for i in 0..3 {
             xi[(j, i)] = w[i];

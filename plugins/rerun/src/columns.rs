@@ -61,6 +61,11 @@ impl Stamp {
         stamp
     }
 
+    /// A stamp on one sequence timeline, `timeline` at `value` (e.g. a replay's time in µs).
+    pub fn single(timeline: &'static str, value: i64) -> Stamp {
+        Stamp(vec![(TimelineName::from_static_str(timeline), value)])
+    }
+
     /// Sets (or replaces) `timeline` to the sequence value `value`.
     pub fn set(&mut self, timeline: TimelineName, value: i64) {
         match self
