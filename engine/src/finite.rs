@@ -9,27 +9,36 @@ use std::fmt::Debug;
 /// standard `f32`/`f64` formatting writes `NaN`, `inf` and `-inf`); output: whether one is present.
 pub fn has_non_finite(value: &dyn Debug) -> bool {
     let text = format!("{value:?}");
-    let mut outside = String::with_capacity(text.len());
-    let mut in_string = false;
-    let mut escaped = false;
-    for c in text.chars() {
+    // Neither spelling anywhere: no word outside a string can be one (the common case, found by
+    // the standard library's substring search without the scan below).
+    if !text.contains("NaN") && !text.contains("inf") {
+        return false;
+    }
+    // Words (runs of ASCII letters, digits and '_') outside string literals; a literal, its
+    // quotes included, separates the words around it.
+    let word = |w: &[u8]| w == b"NaN" || w == b"inf";
+    let (mut in_string, mut escaped) = (false, false);
+    let mut start = None;
+    for (i, &b) in text.as_bytes().iter().enumerate() {
         if in_string {
-            match (escaped, c) {
+            match (escaped, b) {
                 (true, _) => escaped = false,
-                (false, '\\') => escaped = true,
-                (false, '"') => in_string = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
                 _ => {}
             }
+        } else if b.is_ascii_alphanumeric() || b == b'_' {
+            start.get_or_insert(i);
         } else {
-            if c == '"' {
-                in_string = true;
+            if let Some(s) = start.take()
+                && word(&text.as_bytes()[s..i])
+            {
+                return true;
             }
-            outside.push(c);
+            in_string = b == b'"';
         }
     }
-    outside
-        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-        .any(|word| word == "NaN" || word == "inf")
+    start.is_some_and(|s| word(&text.as_bytes()[s..]))
 }
 
 #[cfg(test)]
@@ -43,5 +52,10 @@ mod tests {
         assert!(has_non_finite(&Some(f32::INFINITY)));
         assert!(!has_non_finite(&("NaN", 1.0, "inf")));
         assert!(!has_non_finite(&(1e300, "a \"NaN\" b", f64::MAX, "info")));
+        assert!(!has_non_finite(&(1.0, "plain", -2.5e-300)));
+        assert!(has_non_finite(&("name", [0.5, f64::INFINITY])));
+        assert!(has_non_finite(&f64::NAN));
+        assert!(!has_non_finite(&("inferior", "x\\\"inf", 1.0)));
+        assert!(has_non_finite(&("inferior", "x\\", f64::NEG_INFINITY)));
     }
 }
