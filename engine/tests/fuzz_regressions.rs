@@ -1,7 +1,7 @@
-//! Inputs the fuzz campaign (`fuzz/run.sh`, docs/reliability.md) found to break a mesh reader's
-//! invariant, kept as regression tests: each file of `tests/data/fuzz/<format>/` must read as a
-//! valid mesh or give an error located inside the file, and the named cases must give the error
-//! that the fix introduced.
+//! Inputs the fuzz campaign (`fuzz/run.sh`, docs/reliability.md) found to break a reader's
+//! invariant (a mesh reader, the scene loader), kept as regression tests: each file of
+//! `tests/data/fuzz/<mesh format>/` must read as a valid mesh or give an error located inside the
+//! file, and the named cases must give the error that the fix introduced.
 
 use std::path::Path;
 
@@ -100,4 +100,21 @@ fn ply_header_without_ply_or_format_names_a_line_of_the_file() {
     let e = parse_ply(b"ply\nend_header\n").unwrap_err();
     assert_eq!(e.location, Location::Line(2), "{e}");
     assert!(e.message.contains("no 'format' line"), "{e}");
+}
+
+/// A scene script with carriage returns and no line feed (the `scene` target's crash 8): Rhai
+/// counted each lone `\r` as a line break and placed a problem on line 3 of a one-line file. Such
+/// a script is now refused at the line and column of its first lone `\r`, a line of the file.
+#[test]
+fn scene_with_lone_carriage_returns_is_refused_on_a_line_of_the_file() {
+    let data = input("scene", "lone_carriage_returns.rhai");
+    let text = String::from_utf8(data).unwrap();
+    let dir = Path::new("/nonexistent-paleomech-fuzz");
+    let e = paleomech_engine::scene::load_scene_source(&dir.join("scene.rhai"), dir, &text)
+        .expect_err("a script with lone carriage returns is refused");
+    let p = &e.problems()[0];
+    assert!(p.message.contains("carriage return"), "{}", p.message);
+    let at = p.at.expect("the problem is placed");
+    assert_eq!(at.line, 1, "the file has no line feed: {e}");
+    assert_eq!(at.column, 1 + text.find('\r').unwrap(), "{e}");
 }

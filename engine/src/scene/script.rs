@@ -115,6 +115,7 @@ impl SceneRunner {
         let k = match self.scripts.iter().position(|s| s.text == text) {
             Some(k) => k,
             None => {
+                refuse_lone_carriage_return(text)?;
                 let compiled = CompiledScript::new(&self.engine, text)?;
                 if self.scripts.len() == MAX_CACHED_SCRIPTS {
                     self.scripts.remove(0);
@@ -130,6 +131,27 @@ impl SceneRunner {
         };
         self.scripts[k].run(&self.engine, &self.builder, dir, overrides, lend, valid)
     }
+}
+
+/// Refuses a script with a carriage return that no line feed follows (an old Mac OS line
+/// ending), at the line and column of the first: Rhai counts it as a line break, so every later
+/// problem would be placed on a line that `\n`-counting tools (editors, `grep -n`) do not show.
+fn refuse_lone_carriage_return(text: &str) -> Result<(), Box<EvalAltResult>> {
+    let bytes = text.as_bytes();
+    let Some(k) = (0..bytes.len()).find(|&k| bytes[k] == b'\r' && bytes.get(k + 1) != Some(&b'\n'))
+    else {
+        return Ok(());
+    };
+    let before = &text[..k];
+    let line = 1 + before.matches('\n').count();
+    let column = 1 + before.rsplit('\n').next().map_or(0, |l| l.chars().count());
+    let clamp = |n: usize| u16::try_from(n).unwrap_or(u16::MAX);
+    Err(Box::new(EvalAltResult::ErrorRuntime(
+        "a carriage return without a line feed (an old Mac OS line ending) is here; save the scene \
+         with \\n or \\r\\n line endings"
+            .into(),
+        rhai::Position::new(clamp(line), clamp(column)),
+    )))
 }
 
 /// Runs the script `text` for a scene in `dir` with `overrides` on this thread's cached engine
@@ -401,6 +423,15 @@ joint("elbow", #{ type: "pin", parent: upper, child: lower, parent_frame: #{ tra
                 column: 13
             })
         );
+    }
+
+    #[test]
+    fn a_lone_carriage_return_is_refused_at_its_line() {
+        let p = first_problem("model(\"m\");\r\nlet a = 1;\n// note\rlet b = 2;\n");
+        assert!(p.message.contains("carriage return"), "{}", p.message);
+        assert_eq!(p.at, Some(SourcePos { line: 3, column: 8 }));
+        // \r\n line endings are fine.
+        assert!(load("model(\"m\");\r\nlet a = 1;\r\n").is_ok());
     }
 
     #[test]
