@@ -102,19 +102,38 @@ fn ply_header_without_ply_or_format_names_a_line_of_the_file() {
     assert!(e.message.contains("no 'format' line"), "{e}");
 }
 
-/// A scene script with carriage returns and no line feed (the `scene` target's crash 8): Rhai
-/// counted each lone `\r` as a line break and placed a problem on line 3 of a one-line file. Such
-/// a script is now refused at the line and column of its first lone `\r`, a line of the file.
+/// Scene scripts with carriage returns and no line feed (the `scene` target's crashes 8 and 9):
+/// Rhai counted each lone `\r` as a line break and placed problems on lines 3 and 4 of files of
+/// one and two lines. Such a script is now refused at the line and column of its first lone
+/// `\r`, a line of the file.
 #[test]
-fn scene_with_lone_carriage_returns_is_refused_on_a_line_of_the_file() {
-    let data = input("scene", "lone_carriage_returns.rhai");
-    let text = String::from_utf8(data).unwrap();
-    let dir = Path::new("/nonexistent-paleomech-fuzz");
-    let e = paleomech_engine::scene::load_scene_source(&dir.join("scene.rhai"), dir, &text)
+fn scenes_with_lone_carriage_returns_are_refused_on_a_line_of_the_file() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
+        let scene_dir = Path::new("/nonexistent-paleomech-fuzz");
+        let e = paleomech_engine::scene::load_scene_source(
+            &scene_dir.join("scene.rhai"),
+            scene_dir,
+            &text,
+        )
         .expect_err("a script with lone carriage returns is refused");
-    let p = &e.problems()[0];
-    assert!(p.message.contains("carriage return"), "{}", p.message);
-    let at = p.at.expect("the problem is placed");
-    assert_eq!(at.line, 1, "the file has no line feed: {e}");
-    assert_eq!(at.column, 1 + text.find('\r').unwrap(), "{e}");
+        let p = &e.problems()[0];
+        assert!(p.message.contains("carriage return"), "{}", p.message);
+        let at = p.at.expect("the problem is placed");
+        let k = text.find('\r').unwrap();
+        let before = &text[..k];
+        assert_eq!(
+            at.line,
+            1 + before.matches('\n').count(),
+            "{}: {e}",
+            path.display()
+        );
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        assert_eq!(at.column, 1 + before[line_start..].chars().count(), "{e}");
+        n += 1;
+    }
+    assert_eq!(n, 2, "the two stored scene inputs");
 }

@@ -1,0 +1,1 @@
+// ephT // The0smallest maximalfromlllllllllllllllllllllll-load s// The0smallest maximalfromlllllllllllllllllllllll-load study witinertiased-form answer (run it: paleomech r|un sc#ene ot (0, −0.1, 0) on the leg hangth: 0._on" } });
