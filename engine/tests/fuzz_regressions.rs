@@ -112,14 +112,14 @@ fn scenes_with_lone_carriage_returns_are_refused_on_a_line_of_the_file() {
     let mut n = 0;
     for e in std::fs::read_dir(&dir).unwrap() {
         let path = e.unwrap().path();
+        if !path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("lone_carriage_returns"))
+        {
+            continue;
+        }
         let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
-        let scene_dir = Path::new("/nonexistent-paleomech-fuzz");
-        let e = paleomech_engine::scene::load_scene_source(
-            &scene_dir.join("scene.rhai"),
-            scene_dir,
-            &text,
-        )
-        .expect_err("a script with lone carriage returns is refused");
+        let e = refused_scene(&text);
         let p = &e.problems()[0];
         assert!(p.message.contains("carriage return"), "{}", p.message);
         let at = p.at.expect("the problem is placed");
@@ -135,5 +135,54 @@ fn scenes_with_lone_carriage_returns_are_refused_on_a_line_of_the_file() {
         assert_eq!(at.column, 1 + before[line_start..].chars().count(), "{e}");
         n += 1;
     }
-    assert_eq!(n, 2, "the two stored scene inputs");
+    assert_eq!(n, 2, "the two stored lone-CR inputs");
+}
+
+/// Loads `text` as a scene in a folder that does not exist (as the `scene` target does) and
+/// returns its refusal.
+fn refused_scene(text: &str) -> paleomech_engine::scene::SceneError {
+    let scene_dir = Path::new("/nonexistent-paleomech-fuzz");
+    paleomech_engine::scene::load_scene_source(&scene_dir.join("scene.rhai"), scene_dir, text)
+        .expect_err("every stored scene input is refused")
+}
+
+/// `throw` with no value (the `scene` target's crash 10, input `throw`): the problem had an
+/// empty message. It now says what happened and how to give the error a message.
+#[test]
+fn a_scene_that_throws_nothing_is_refused_with_a_message() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
+    let text = std::fs::read_to_string(dir.join("empty_throw.rhai")).unwrap();
+    assert_eq!(text, "throw");
+    for text in [text.as_str(), "throw ();", "throw \"\";", "throw \"  \""] {
+        let e = refused_scene(text);
+        let p = &e.problems()[0];
+        assert!(p.message.contains("without a message"), "{text}: {e}");
+        assert_eq!(p.at.map(|a| a.line), Some(1), "{text}: {e}");
+    }
+    // A thrown message is reported as written.
+    let e = refused_scene("throw \"no femur\";");
+    assert_eq!(e.problems()[0].message, "no femur");
+}
+
+/// The `scene` target's invariant on every stored scene input: refused, each problem with a
+/// message, placed (when placed) on a line the file has.
+#[test]
+fn every_stored_scene_input_keeps_the_fuzz_invariant() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
+        let e = refused_scene(&text);
+        assert!(!e.problems().is_empty(), "{}", path.display());
+        let lines = 1 + text.matches('\n').count();
+        for p in e.problems() {
+            assert!(!p.message.trim().is_empty(), "{}: {e}", path.display());
+            if let Some(at) = p.at {
+                assert!(at.line <= lines, "{}: {e}", path.display());
+            }
+        }
+        n += 1;
+    }
+    assert_eq!(n, 3, "the three stored scene inputs");
 }

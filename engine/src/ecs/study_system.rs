@@ -27,7 +27,7 @@ use super::components::{
 use super::loads_system::{GeneralisedLoads, LoadCase, LoadFactor, StaticOptimisationResult};
 use super::sim::{Sim, SimError};
 use crate::model::Model;
-use crate::optimize::max_load::max_load_bisection;
+use crate::optimize::max_load::max_load_bisection_guided;
 use crate::optimize::problem::StaticProblem;
 use crate::optimize::speed::BirdsModel;
 use crate::optimize::study::BISECTION_TOLERANCE;
@@ -361,11 +361,13 @@ pub fn run_study_in(
         combinations
             .par_iter_mut()
             .zip(problems.par_iter())
-            .filter(|(c, _)| c.max_vertical_grf_bw.is_some())
             .for_each(|(c, problem)| {
-                c.bisection_grf_bw = max_load_bisection(problem, BISECTION_TOLERANCE)
-                    .ok()
-                    .map(|b| b.load_factor);
+                if let Some(lambda) = c.max_vertical_grf_bw {
+                    c.bisection_grf_bw =
+                        max_load_bisection_guided(problem, BISECTION_TOLERANCE, lambda)
+                            .ok()
+                            .map(|b| b.load_factor);
+                }
             });
     }
     study_results(&model, spec, combinations, estimates)

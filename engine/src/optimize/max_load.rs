@@ -254,6 +254,72 @@ pub fn max_load_bisection(
     problem: &StaticProblem,
     tol: f64,
 ) -> Result<BisectionResult, OptimizeError> {
+    validate_bisection(problem, tol)?;
+    bisect(problem, tol, |lam| is_feasible(problem, lam))
+}
+
+/// [`max_load_bisection`] with the LP's λ* (`guide`, same units) saving the static
+/// optimisations whose answer it already knows; the bracket it returns (`load_factor`,
+/// `upper`) is the one [`max_load_bisection`] returns, bit for bit. Only `qp_solves` differs.
+///
+/// Why it is the same search: with λ = 0 feasible (checked by a QP, as before), the feasible
+/// loads λ ≥ 0 form an interval [0, λ_max] (the constraints are linear in the activations,
+/// the reserves and λ, so the feasible set is convex). Every probe farther than `tol` from
+/// `guide` is answered from `guide` (feasible below it, infeasible above it) and every probe
+/// within `tol` by a QP. Afterwards the highest probe answered "feasible" from the guide and
+/// the lowest answered "infeasible" are solved as QPs: when both agree, convexity gives the
+/// same answer for every other probe answered from the guide, so the search took the steps
+/// the unguided search takes. When either disagrees (the LP and the QP disagree by more than
+/// `tol`, which is what the cross-check is there to catch), or the guide is not finite, the
+/// unguided search runs from the start and its bracket is returned.
+pub fn max_load_bisection_guided(
+    problem: &StaticProblem,
+    tol: f64,
+    guide: f64,
+) -> Result<BisectionResult, OptimizeError> {
+    validate_bisection(problem, tol)?;
+    if !guide.is_finite() {
+        return max_load_bisection(problem, tol);
+    }
+    // The highest load answered "feasible" and the lowest answered "infeasible" from the guide.
+    let (mut assumed_feasible, mut assumed_infeasible) = (None::<f64>, None::<f64>);
+    let mut solves = 0;
+    let guided = bisect(problem, tol, |lam| {
+        // λ = 0 is the search's precondition (an error when infeasible): always a QP.
+        if lam == 0.0 || (lam - guide).abs() <= tol {
+            solves += 1;
+            is_feasible(problem, lam)
+        } else if lam < guide {
+            assumed_feasible = Some(assumed_feasible.map_or(lam, |a: f64| a.max(lam)));
+            Ok(true)
+        } else {
+            assumed_infeasible = Some(assumed_infeasible.map_or(lam, |a: f64| a.min(lam)));
+            Ok(false)
+        }
+    });
+    let Ok(mut result) = guided else {
+        return max_load_bisection(problem, tol);
+    };
+    result.qp_solves = solves;
+    let mut confirmed = true;
+    if let Some(lam) = assumed_feasible {
+        result.qp_solves += 1;
+        confirmed &= is_feasible(problem, lam)?;
+    }
+    if confirmed && let Some(lam) = assumed_infeasible {
+        result.qp_solves += 1;
+        confirmed &= !is_feasible(problem, lam)?;
+    }
+    if confirmed {
+        return Ok(result);
+    }
+    let mut full = max_load_bisection(problem, tol)?;
+    full.qp_solves += result.qp_solves;
+    Ok(full)
+}
+
+/// The checks shared by both searches: a valid problem and a finite, positive tolerance.
+fn validate_bisection(problem: &StaticProblem, tol: f64) -> Result<(), OptimizeError> {
     problem.validate()?;
     if !(tol.is_finite() && tol > 0.0) {
         return Err(OptimizeError::OutOfRange {
@@ -262,10 +328,19 @@ pub fn max_load_bisection(
             requirement: "must be finite and > 0".into(),
         });
     }
+    Ok(())
+}
+
+/// The search itself, on the feasibility answers of `feasible` (counted as solves).
+fn bisect(
+    problem: &StaticProblem,
+    tol: f64,
+    mut feasible: impl FnMut(f64) -> Result<bool, OptimizeError>,
+) -> Result<BisectionResult, OptimizeError> {
     let mut solves = 0;
     let mut feasible = |lam: f64| {
         solves += 1;
-        is_feasible(problem, lam)
+        feasible(lam)
     };
     if !feasible(0.0)? {
         return Err(OptimizeError::Infeasible {
@@ -407,6 +482,31 @@ mod tests {
         assert!((total - 1.0).abs() < 1e-6, "{total}");
     }
 
+    #[test]
+    fn a_wrong_guide_falls_back_to_the_full_search() {
+        // λ* = 2.6 (one_dof_k_max_formula); guides off by far more than the tolerance make the
+        // confirming QPs disagree, so the unguided search runs and its bracket is returned.
+        let p = one_dof(25.0, None);
+        let full = max_load_bisection(&p, 1e-6).unwrap();
+        for guide in [2.6, 1.3, 5.2, 2.6 + 1e-3, 0.0, -1.0, 1e12, f64::NAN] {
+            let g = max_load_bisection_guided(&p, 1e-6, guide).unwrap();
+            assert_eq!(
+                (g.load_factor.to_bits(), g.upper.to_bits()),
+                (full.load_factor.to_bits(), full.upper.to_bits()),
+                "guide {guide}: {g:?} vs {full:?}"
+            );
+        }
+        let good = max_load_bisection_guided(&p, 1e-6, 2.6).unwrap();
+        assert!(good.qp_solves < full.qp_solves / 2, "{good:?} vs {full:?}");
+        // Infeasible at λ = 0: the same error as the unguided search.
+        let mut p = one_dof(25.0, None);
+        p.tau_fixed = vec![-100.0];
+        assert_eq!(
+            max_load_bisection_guided(&p, 1e-4, 1.0),
+            max_load_bisection(&p, 1e-4)
+        );
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
         #[test]
@@ -425,6 +525,26 @@ mod tests {
             prop_assert!(r.solution.max_abs_residual < 1e-8);
             let total: f64 = r.weak_link_share.iter().sum();
             prop_assert!((total - 1.0).abs() < 1e-5, "shares sum {}", total);
+        }
+
+        #[test]
+        fn the_guided_search_returns_the_full_searchs_bracket(
+            p in random_problem(),
+            offset in prop_oneof![Just(0.0), -1.0f64..1.0],
+        ) {
+            let r = max_load(&p);
+            prop_assume!(r.is_ok());
+            let lam = r.unwrap().load_factor;
+            prop_assume!(lam > 1e-2 && lam < 1e3);
+            let tol = 1e-4 * lam.max(1.0);
+            let full = max_load_bisection(&p, tol).unwrap();
+            // The LP's λ* itself, or a guide off by up to λ* (mostly far beyond the tolerance).
+            let guided = max_load_bisection_guided(&p, tol, lam * (1.0 + offset)).unwrap();
+            prop_assert_eq!(guided.load_factor.to_bits(), full.load_factor.to_bits());
+            prop_assert_eq!(guided.upper.to_bits(), full.upper.to_bits());
+            if offset == 0.0 {
+                prop_assert!(guided.qp_solves < full.qp_solves, "{:?} vs {:?}", guided, full);
+            }
         }
     }
 }

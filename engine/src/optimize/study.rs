@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use glam::DVec3;
 use thiserror::Error;
 
-use super::max_load::{max_load, max_load_bisection};
+use super::max_load::{max_load, max_load_bisection_guided};
 use super::problem::{ActivationBounds, OptimizeError, Reserve, StaticProblem};
 pub use super::results::{
     Combination, ExtensorActivation, ModelSummary, RESULTS_SCHEMA_VERSION, ReplayCheck,
@@ -574,7 +574,7 @@ pub fn solve_combination(
     let lambda = result.load_factor;
     c.max_vertical_grf_bw = Some(lambda);
     if spec.bisection_cross_check {
-        c.bisection_grf_bw = max_load_bisection(&problem, BISECTION_TOLERANCE)
+        c.bisection_grf_bw = max_load_bisection_guided(&problem, BISECTION_TOLERANCE, lambda)
             .ok()
             .map(|b| b.load_factor);
     }

@@ -365,12 +365,23 @@ fn script_problem(e: &EvalAltResult) -> SceneProblem {
         column: pos.position().unwrap_or(1),
     });
     let message = match e {
+        // `throw`, `throw ()` or `throw ""` (fuzz crash 10): a problem must say something.
+        EvalAltResult::ErrorRuntime(v, _) if v.to_string().trim().is_empty() => {
+            "the script threw an error without a message (`throw` with no value or an empty \
+             one); give it one, e.g. `throw \"the femur mesh is missing\"`"
+                .to_string()
+        }
         EvalAltResult::ErrorRuntime(v, _) => v.to_string(),
         EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => return script_problem(inner),
         other => {
             // Rhai appends " (line L, position C)"; the position is reported separately.
             let s = other.to_string();
-            s.split(" (line ").next().unwrap_or(&s).to_string()
+            let s = s.split(" (line ").next().unwrap_or(&s).trim().to_string();
+            if s.is_empty() {
+                format!("the script failed and Rhai gave no message ({other:?})")
+            } else {
+                s
+            }
         }
     };
     SceneProblem { message, at }

@@ -178,7 +178,12 @@ impl HeldActuation {
         // the independent one as f'·Q_dependent, applied as a wrench on the independent
         // coordinate's joint (like the moving-point term: a kinematic coupling that point forces
         // on the welded body cannot carry).
-        let on_dependent = generalised_forces(model, tree, q, &loads);
+        // (Only a model with couplers needs it; without them the loop below does nothing.)
+        let on_dependent = if tree.couplers().is_empty() {
+            Vec::new()
+        } else {
+            generalised_forces(model, tree, q, &loads)
+        };
         for c in tree.couplers() {
             let slope = c.function.value_and_slope(q[c.independent]).1;
             let transmitted = extra[c.dependent] + on_dependent[c.dependent];
