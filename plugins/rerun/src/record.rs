@@ -25,11 +25,13 @@ use crate::timelines::{LOAD_FACTOR_TIMELINE, TICK_TIMELINE, load_factor_sequence
 use crate::{RecordProblems, RecordTimelines, RerunRecording};
 
 /// Adds the record systems to the `Record` set.
+///
+/// One system records the whole tick (bodies, COMs, muscles, moment arms, the GRF): the two
+/// parts share the [`RecordBuffer`] and so could never run in parallel, and each system the
+/// multi-threaded executor dispatches costs a wake-up of a pool thread per tick.
 pub(crate) fn add_systems(sim: &mut Sim) {
     sim.schedule
         .add_systems(record_system.in_set(MechanicsSystems::Record));
-    sim.schedule
-        .add_systems(muscles::record_muscles_system.in_set(MechanicsSystems::Record));
 }
 
 /// An entity path from raw (unescaped) parts, so names with `/`, spaces or dots stay one part.
@@ -187,6 +189,7 @@ fn record_system(
     bodies: Query<(&Name, &Body, &paleomech_engine::ecs::GlobalPose)>,
     joints: Query<(&Name, &Joint)>,
     names: Query<&Name>,
+    muscle_data: muscles::MuscleData,
     mut buffer: ResMut<RecordBuffer>,
     mut problems: ResMut<RecordProblems>,
     mut statics_done: Local<bool>,
@@ -251,6 +254,15 @@ fn record_system(
     }
     record_coms(&mut buffer, &at, &com_labels, &segments);
     buffer.flush_due(&mut problems);
+    muscles::record_muscles(
+        &rec,
+        tick.0,
+        &timelines,
+        model.as_deref(),
+        &muscle_data,
+        &mut buffer,
+        &mut problems,
+    );
 }
 
 /// Rows at `world/com/segments` (the segment COMs, labelled `labels[i].1`) and
@@ -409,62 +421,66 @@ pub fn record_moment_arms(
 }
 
 mod muscles {
-    //! Systems over the engine's derived muscle-path and load components.
+    //! The muscle part of the tick's record: the engine's derived muscle-path and load
+    //! components.
     use super::*;
+    use bevy_ecs::system::SystemParam;
     use paleomech_engine::ecs::{Activation, GroundReactionForce, MomentArms, MusclePathGeometry};
 
+    /// What the muscle part reads: the GRF and every muscle's path, activation and moment arms.
+    #[derive(SystemParam)]
+    pub(crate) struct MuscleData<'w, 's> {
+        grf: Option<Res<'w, GroundReactionForce>>,
+        muscles: Query<
+            'w,
+            's,
+            (
+                &'static Name,
+                &'static MusclePathGeometry,
+                Option<&'static Activation>,
+                Option<&'static MomentArms>,
+            ),
+        >,
+    }
+
     /// Per tick: every muscle's path, wrap arcs, activation, length and (non-zero, virtual-work)
-    /// moment arms; the GRF arrow.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn record_muscles_system(
-        rec: Res<RerunRecording>,
-        tick: Res<Tick>,
-        timelines: Res<RecordTimelines>,
-        model: Option<Res<ModelResource>>,
-        grf: Option<Res<GroundReactionForce>>,
-        muscles: Query<(
-            &Name,
-            &MusclePathGeometry,
-            Option<&Activation>,
-            Option<&MomentArms>,
-        )>,
-        mut buffer: ResMut<RecordBuffer>,
-        mut problems: ResMut<RecordProblems>,
+    /// moment arms; the GRF arrow. Stamped with the tick and the extra timelines (not the load
+    /// factor, which only the bodies' part carries).
+    pub(crate) fn record_muscles(
+        rec: &RerunRecording,
+        tick: u64,
+        timelines: &RecordTimelines,
+        model: Option<&ModelResource>,
+        data: &MuscleData,
+        buffer: &mut RecordBuffer,
+        problems: &mut RecordProblems,
     ) {
         let stream = rec.recording.stream();
-        stamp(stream, tick.0, &timelines);
-        let at = Stamp::new(tick.0, &timelines);
+        stamp(stream, tick, timelines);
+        let at = Stamp::new(tick, timelines);
         let coordinates: Vec<&str> = model
-            .as_ref()
             .map(|m| m.0.coordinates.iter().map(|c| c.name.as_str()).collect())
             .unwrap_or_default();
-        for (name, geometry, activation, arms) in muscles.iter() {
+        for (name, geometry, activation, arms) in data.muscles.iter() {
             record_muscle(
-                &mut buffer,
+                buffer,
                 &at,
                 name.as_str(),
                 &geometry.points,
                 &geometry.arcs,
                 geometry.length,
                 activation.map(|a| a.0),
-                &mut problems,
+                problems,
             );
             if let Some(arms) = arms {
-                record_moment_arms(
-                    &mut buffer,
-                    &at,
-                    name.as_str(),
-                    &coordinates,
-                    &arms.virtual_work,
-                );
+                record_moment_arms(buffer, &at, name.as_str(), &coordinates, &arms.virtual_work);
             }
         }
-        buffer.flush_due(&mut problems);
-        if let Some(grf) = grf {
+        buffer.flush_due(problems);
+        if let Some(grf) = &data.grf {
             if !(finite(grf.point) && finite(grf.force)) {
                 problems.push(format!(
-                    "tick {}: the ground reaction force is not finite",
-                    tick.0
+                    "tick {tick}: the ground reaction force is not finite"
                 ));
                 return;
             }
@@ -479,7 +495,7 @@ mod muscles {
                 path(&["world", "grf"]),
                 &grf_archetype(grf.point, grf.force, per_newton, weight),
                 false,
-                &mut problems,
+                problems,
             );
         }
     }
