@@ -84,19 +84,21 @@ for t in "${TARGETS[@]}"; do
         failed=1
     fi
     elapsed=$(( $(date +%s) - start ))
-    last=$(grep -h -E '^#[0-9]+' "$log" | tail -n 1)
-    execs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
+    # -a: the log may hold NUL bytes (the target's own output of a fuzz input), which makes
+    # grep call it binary and print no line; `|| true`: a missing figure is "?", not an exit.
+    last=$(grep -a -h -E '^#[0-9]+' "$log" | tail -n 1 || true)
+    execs=$(grep -a -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}' || true)
     # Fork mode prints no final stats: the last status line counts the executions.
-    [ "$execs" = 0 ] && execs=$(echo "$last" | grep -o -E '^#[0-9]+' | tr -d '#')
+    [ "$execs" = 0 ] && execs=$(echo "$last" | grep -o -E '^#[0-9]+' | tr -d '#' || true)
     execs="${execs:-0}"
-    edges=$(echo "$last" | grep -o 'cov: [0-9]*' | awk '{print $2}')
-    feats=$(echo "$last" | grep -o 'ft: [0-9]*' | awk '{print $2}')
-    corpus=$(echo "$last" | grep -o 'corp: [0-9]*' | awk '{print $2}')
+    edges=$(echo "$last" | grep -o 'cov: [0-9]*' | awk '{print $2}' || true)
+    feats=$(echo "$last" | grep -o 'ft: [0-9]*' | awk '{print $2}' || true)
+    corpus=$(echo "$last" | grep -o 'corp: [0-9]*' | awk '{print $2}' || true)
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$elapsed" "$execs" \
         "$(( execs / (elapsed > 0 ? elapsed : 1) ))" "${edges:-?}" "${feats:-?}" "${corpus:-?}" \
         "$result" >> "$LOGS/summary.tsv"
     if [ "$result" != ok ]; then
-        grep -h -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written' "$log" | head -n 8 >&2
+        grep -a -h -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written' "$log" | head -n 8 >&2 || true
     fi
 done
 column -t -s $'\t' "$LOGS/summary.tsv"
