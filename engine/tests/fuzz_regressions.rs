@@ -108,17 +108,14 @@ fn ply_header_without_ply_or_format_names_a_line_of_the_file() {
 /// `\r`, a line of the file.
 #[test]
 fn scenes_with_lone_carriage_returns_are_refused_on_a_line_of_the_file() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
+    for (path, text) in stored_scene_inputs() {
         if !path
             .file_name()
             .is_some_and(|n| n.to_string_lossy().starts_with("lone_carriage_returns"))
         {
             continue;
         }
-        let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
         let e = refused_scene(&text);
         let p = &e.problems()[0];
         assert!(p.message.contains("carriage return"), "{}", p.message);
@@ -136,6 +133,19 @@ fn scenes_with_lone_carriage_returns_are_refused_on_a_line_of_the_file() {
         n += 1;
     }
     assert_eq!(n, 2, "the two stored lone-CR inputs");
+}
+
+/// Every stored scene input (`tests/data/fuzz/scene/`): its path and text.
+fn stored_scene_inputs() -> Vec<(std::path::PathBuf, String)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
+    std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| {
+            let path = e.unwrap().path();
+            let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
+            (path, text)
+        })
+        .collect()
 }
 
 /// Loads `text` as a scene in a folder that does not exist (as the `scene` target does) and
@@ -168,11 +178,8 @@ fn a_scene_that_throws_nothing_is_refused_with_a_message() {
 /// message, placed (when placed) on a line the file has.
 #[test]
 fn every_stored_scene_input_keeps_the_fuzz_invariant() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/scene");
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
-        let text = String::from_utf8(std::fs::read(&path).unwrap()).unwrap();
+    for (path, text) in stored_scene_inputs() {
         let e = refused_scene(&text);
         assert!(!e.problems().is_empty(), "{}", path.display());
         let lines = 1 + text.matches('\n').count();
