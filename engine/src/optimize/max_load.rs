@@ -301,14 +301,16 @@ pub fn max_load_bisection_guided(
         return max_load_bisection(problem, tol);
     };
     result.qp_solves = solves;
+    // A confirmation that fails with an error confirms nothing: the unguided search then
+    // meets (or does not meet) that error itself.
     let mut confirmed = true;
     if let Some(lam) = assumed_feasible {
         result.qp_solves += 1;
-        confirmed &= is_feasible(problem, lam)?;
+        confirmed &= matches!(is_feasible(problem, lam), Ok(true));
     }
     if confirmed && let Some(lam) = assumed_infeasible {
         result.qp_solves += 1;
-        confirmed &= !is_feasible(problem, lam)?;
+        confirmed &= matches!(is_feasible(problem, lam), Ok(false));
     }
     if confirmed {
         return Ok(result);
