@@ -2,11 +2,13 @@
 //! "Simulation", eqs 5–7; docs/algorithms.md §A10 and §C).
 //!
 //! * `problem`: the static problem in plain matrices and its sign convention.
+//! * `box_qp`: the exact solver of the p = 2 static optimisation (dual semismooth Newton).
 //! * `static_opt`: min Σ a^p + Σ (τ/F_opt)² subject to equilibrium, with infeasibility
 //!   diagnosis.
 //! * [`max_load`]: the maximal load factor as one LP, its duals, and the paper's bisection.
 //! * `speed`: speed from the maximal vertical GRF through the BIRDS model (Bishop et al. 2018a).
 
+pub(crate) mod box_qp;
 pub(crate) mod max_load;
 pub(crate) mod problem;
 pub(crate) mod results;

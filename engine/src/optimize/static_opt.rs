@@ -9,7 +9,9 @@
 //!            a_min ≤ a_i ≤ a_max,   |x_r F_opt,r| ≤ bound_r
 //! ```
 //!
-//! * p = 2 (the paper, OpenSim default): a convex QP solved by clarabel.
+//! * p = 2 (the paper, OpenSim default): a strictly convex QP (every reserve weight > 0), solved
+//!   exactly by the dual semismooth Newton method of [`super::box_qp`], which certifies its own
+//!   optimum; when it declines (infeasible problem, a zero reserve weight) clarabel solves it.
 //! * p = 1: an LP (activations are non-negative so Σ|a| = Σ a); the optimum may be non-unique and
 //!   the interior-point solver then returns a point inside the optimal face.
 //! * p > 1, p ≠ 2: exact conic reformulation a_i^p ≤ s_i ⇔ (s_i, 1, a_i) in the 3-D power cone
@@ -32,6 +34,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
 
+use super::box_qp::solve_box_qp;
 use super::problem::{OptimizeError, Shortfall, StaticProblem, finite};
 
 /// Options of [`solve_static`].
@@ -73,15 +76,19 @@ pub struct StaticSolution {
     pub activation_cost: f64,
     /// The reserve part Σ w x² of the objective.
     pub reserve_cost: f64,
-    /// Clarabel status of the main solve (text).
+    /// Status of the main solve (text): [`EXACT_QP_STATUS`] for the exact p = 2 solver, else
+    /// clarabel's status.
     pub solver_status: String,
-    /// True when clarabel reported Solved/AlmostSolved. False means it stopped early
+    /// True for the exact solver and when clarabel reported Solved/AlmostSolved. False means it stopped early
     /// (e.g. InsufficientProgress near a degenerate load) and the returned point is its last
     /// iterate, polished: equilibrium and bounds hold to tolerance, optimality only approximately.
     pub converged: bool,
-    /// Interior-point iterations of the main solve.
+    /// Iterations of the main solve (Newton or interior-point).
     pub iterations: u32,
 }
+
+/// `solver_status` of a solution from the exact p = 2 solver ([`super::box_qp`]).
+pub const EXACT_QP_STATUS: &str = "Solved (exact dual Newton)";
 
 /// Residual (N·m or N) below which an equality is considered satisfied after polishing.
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-8;
@@ -137,33 +144,51 @@ pub fn solve_static(
             prog.power_cones.push((1.0 / p, nx + i, i));
         }
     }
-    let out = prog.solve()?;
-    let status_text = out.status.to_string();
-    let converged = matches!(
-        out.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    );
-    if matches!(
-        out.status,
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible
-    ) {
-        let shortfalls = diagnose_infeasibility(problem, load_factor)?;
-        if !shortfalls.is_empty() {
-            return Err(OptimizeError::Infeasible {
-                load_factor,
-                shortfalls,
-            });
+    // p = 2: the exact dual Newton solver first (it certifies its own optimum); the interior
+    // point method when it declines (infeasible, a zero reserve weight, iteration cap).
+    let exact = if (p - 2.0).abs() <= 1e-12 {
+        solve_box_qp(&a_eq, &b_eq, &prog.p_diag, &lo, &hi)
+    } else {
+        None
+    };
+    let (mut x, status_text, converged, iterations) = match exact {
+        Some(s) => (
+            s.x,
+            EXACT_QP_STATUS.to_string(),
+            true,
+            u32::try_from(s.iterations).unwrap_or(u32::MAX),
+        ),
+        None => {
+            let out = prog.solve()?;
+            let status_text = out.status.to_string();
+            let converged = matches!(
+                out.status,
+                SolverStatus::Solved | SolverStatus::AlmostSolved
+            );
+            if matches!(
+                out.status,
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible
+            ) {
+                let shortfalls = diagnose_infeasibility(problem, load_factor)?;
+                if !shortfalls.is_empty() {
+                    return Err(OptimizeError::Infeasible {
+                        load_factor,
+                        shortfalls,
+                    });
+                }
+                return Err(OptimizeError::Solver {
+                    status: format!("{status_text} (but the phase-1 LP finds no shortfall)"),
+                    stage: format!("solving static optimisation at load factor {load_factor}"),
+                });
+            }
+            // Whatever the status, polish the last iterate and judge it by its own residual.
+            let mut x: Vec<f64> = out.x[..nx].to_vec();
+            if x.iter().any(|v| !v.is_finite()) {
+                x = vec![0.0; nx];
+            }
+            (x, status_text, converged, out.iterations)
         }
-        return Err(OptimizeError::Solver {
-            status: format!("{status_text} (but the phase-1 LP finds no shortfall)"),
-            stage: format!("solving static optimisation at load factor {load_factor}"),
-        });
-    }
-    // Whatever the status, polish the last iterate and judge it by its own residual.
-    let mut x: Vec<f64> = out.x[..nx].to_vec();
-    if x.iter().any(|v| !v.is_finite()) {
-        x = vec![0.0; nx];
-    }
+    };
     polish_equalities(&a_eq, &b_eq, &lo, &hi, &mut x);
     let activations = x[..m].to_vec();
     let reserve_controls = x[m..].to_vec();
@@ -215,7 +240,7 @@ pub fn solve_static(
         reserve_cost,
         solver_status: status_text,
         converged,
-        iterations: out.iterations,
+        iterations,
     })
 }
 
