@@ -21,7 +21,8 @@
 //!
 //! 1. The optimisation: Paleomech's problem (its pose, gravity + GRF generalised forces, Fmax,
 //!    reserves, bounds) with OpenSim's `computeMomentArm` moment arms, solved by `solve_static`,
-//!    against OpenSim's activations: **1e-3** (recorded 2026-12-15: 5.5e-6). The pose (< 1e-6)
+//!    against OpenSim's activations: **1e-3** (recorded 2026-12-15: 5.5e-6 with clarabel; 7.0e-8
+//!    since 2026-12-18 with the exact QP of docs/algorithms.md §A10b). The pose (< 1e-6)
 //!    and the applied generalised forces (OpenSim inverse dynamics, < 1e-9 relative) are checked
 //!    equal first.
 //! 2. End to end, Paleomech's own moment arms: recorded 3.26e-2 (R_ILFBa; 1.76e-2, R_IC, before

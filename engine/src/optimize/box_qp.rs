@@ -311,6 +311,14 @@ pub fn solve_box_qp(
     for (xi, (l, h)) in x.iter_mut().zip(lo.iter().zip(hi)) {
         *xi = xi.clamp(*l, *h);
     }
+    // An active bound holds with equality: remove the rounding of the steps.
+    for c in &state.active {
+        match *c {
+            Constraint::Lower(i) => x[i] = lo[i],
+            Constraint::Upper(i) => x[i] = hi[i],
+            Constraint::Equality(..) => {}
+        }
+    }
     let scale = b.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
     let max_abs_residual = a
         .iter()
@@ -382,6 +390,35 @@ mod tests {
         assert!(solve_box_qp(&a, &[f64::NAN], &d, &[0.0; 3], &[1.0; 3]).is_none());
         assert!(solve_box_qp(&a, &[40.0], &d, &[0.0, 2.0, 0.0], &[1.0; 3]).is_none());
         assert!(solve_box_qp(&a, &[40.0, 1.0], &d, &[0.0; 3], &[1.0; 3]).is_none());
+    }
+
+    #[test]
+    fn dependent_rows_and_unbounded_variables() {
+        // Row 2 = 2 × row 1 and consistent: redundant, the one-row solution.
+        let a = vec![vec![50.0, 15.0, 4.0], vec![100.0, 30.0, 8.0]];
+        let d = [2.0; 3];
+        let s = solve_box_qp(&a, &[40.0, 80.0], &d, &[0.0; 3], &[1.0; 3]).unwrap();
+        let cc = 50.0 * 50.0 + 15.0 * 15.0 + 4.0 * 4.0;
+        for (x, c) in s.x.iter().zip([50.0, 15.0, 4.0]) {
+            assert!((x - 40.0 * c / cc).abs() < 1e-14, "{x}");
+        }
+        // The same rows, inconsistent: infeasible.
+        assert!(solve_box_qp(&a, &[40.0, 81.0], &d, &[0.0; 3], &[1.0; 3]).is_none());
+        // A row of zeros: feasible only with a zero right-hand side.
+        let z = vec![vec![50.0, 15.0, 4.0], vec![0.0; 3]];
+        assert!(solve_box_qp(&z, &[40.0, 0.0], &d, &[0.0; 3], &[1.0; 3]).is_some());
+        assert!(solve_box_qp(&z, &[40.0, 1e-3], &d, &[0.0; 3], &[1.0; 3]).is_none());
+        // An unbounded variable (a residual actuator) takes what the bounded ones cannot:
+        // min x1² + x2² + ½·2·x3² with 50 x1 + 15 x2 + x3 = 100, 0 ≤ x1, x2 ≤ 1, x3 free:
+        // x1 = x2 = 1 at their bounds (their marginal cost 2x_i/c_i is below x3's), x3 = 35.
+        let a = vec![vec![50.0, 15.0, 1.0]];
+        let lo = [0.0, 0.0, f64::NEG_INFINITY];
+        let hi = [1.0, 1.0, f64::INFINITY];
+        let s = solve_box_qp(&a, &[100.0], &d, &lo, &hi).unwrap();
+        assert_eq!(s.x[0], 1.0);
+        assert_eq!(s.x[1], 1.0);
+        assert!((s.x[2] - 35.0).abs() < 1e-12, "{}", s.x[2]);
+        assert!((s.y[0] - 70.0).abs() < 1e-9, "{}", s.y[0]);
     }
 
     fn random_qp() -> impl Strategy<Value = (Vec<Vec<f64>>, Vec<f64>, Vec<f64>, f64)> {

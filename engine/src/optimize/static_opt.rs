@@ -615,6 +615,26 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn the_exact_solver_answers_p2_and_clarabel_the_rest() {
+        let opts = StaticOptOptions::default();
+        let s = solve_static(&oracle_1dof(60.0, false), 0.0, &opts).unwrap();
+        assert_eq!(s.solver_status, EXACT_QP_STATUS);
+        assert_eq!(s.activations[0], 1.0, "an active bound holds exactly");
+        assert!((s.activations[1] - 150.0 / 241.0).abs() < 1e-15);
+        // A reserve with cost weight 0 makes the QP only semi-definite: clarabel solves it.
+        let mut pr = oracle_1dof(75.0, true);
+        pr.reserves[0].cost_weight = 0.0;
+        let s = solve_static(&pr, 0.0, &opts).unwrap();
+        assert_ne!(s.solver_status, EXACT_QP_STATUS);
+        assert!(s.max_abs_residual < 1e-8, "{}", s.max_abs_residual);
+        // Infeasible: the exact solver declines, clarabel certifies it and phase 1 names 'q'.
+        assert!(matches!(
+            solve_static(&oracle_1dof(80.0, true), 0.0, &opts),
+            Err(OptimizeError::Infeasible { .. })
+        ));
+    }
+
+    #[test]
     fn other_exponents() {
         // p = 3 (power cone) against its closed form: for an interior 1-DOF solution the KKT
         // conditions give a_i ∝ c_i^(1/(p−1)), c_i = Fmax_i r_i.
