@@ -131,8 +131,18 @@ impl Spiral {
 
     /// OpenSim `_calc_spiral_wrap_point` at fraction `t`.
     fn point(&self, t: f64) -> DVec3 {
-        let rot = DQuat::from_axis_angle(self.ax, self.sense * t * self.theta);
-        self.r1a + self.radius * (rot * self.uu) + t * self.axial
+        self.point_from(self.turned(t), t)
+    }
+
+    /// The plane part of [`Spiral::point`]: uu turned about the spiral's axis by its share `t`
+    /// of θ. It depends only on the plane geometry (ax, sense, θ, uu) and `t`, not on the heights.
+    fn turned(&self, t: f64) -> DVec3 {
+        DQuat::from_axis_angle(self.ax, self.sense * t * self.theta) * self.uu
+    }
+
+    /// [`Spiral::point`] from its plane part `turned` = [`Spiral::turned`]`(t)`.
+    fn point_from(&self, turned: DVec3, t: f64) -> DVec3 {
+        self.r1a + self.radius * turned + t * self.axial
     }
 }
 
@@ -187,12 +197,16 @@ fn refine_tangent_heights(
     let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
     let mut built = plane(r1, r2);
     let mut sp = Spiral::new(r1, r2, radius, long_wrap);
+    // The plane parts of the two sampled points, kept while the plane and the sample count n
+    // stay the same (they are then the same function of the same inputs).
+    let mut turned: Option<(usize, DVec3, DVec3)> = None;
     for _ in 0..MAX_TANGENCY_ITERATIONS {
         if plane(r1, r2) == built {
             sp = sp.at_heights(r1.z, r2.z);
         } else {
             built = plane(r1, r2);
             sp = Spiral::new(r1, r2, radius, long_wrap);
+            turned = None;
         }
         let length = sp.length();
         let n = (length / 0.002) as usize;
@@ -200,9 +214,17 @@ fn refine_tangent_heights(
             break;
         }
         let t = 1.0 / n as f64;
+        let (u1, u2) = match turned {
+            Some((kept_n, u1, u2)) if kept_n == n => (u1, u2),
+            _ => {
+                let pair = (sp.turned(t), sp.turned(1.0 - t));
+                turned = Some((n, pair.0, pair.1));
+                pair
+            }
+        };
         let z1 = r1.z;
-        let adjusted1 = adjust_tangent_point(p1, &mut r1, sp.point(t));
-        let w2 = sp.point(1.0 - t) + DVec3::new(0.0, 0.0, r1.z - z1);
+        let adjusted1 = adjust_tangent_point(p1, &mut r1, sp.point_from(u1, t));
+        let w2 = sp.point_from(u2, 1.0 - t) + DVec3::new(0.0, 0.0, r1.z - z1);
         let adjusted2 = adjust_tangent_point(p2, &mut r2, w2);
         if !(adjusted1 || adjusted2) {
             break;
