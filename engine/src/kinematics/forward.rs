@@ -240,6 +240,80 @@ impl KinematicTree {
         &self.dependence[body]
     }
 
+    /// The coordinates (sorted indices) that can change where `bodies` are relative to each
+    /// other: those of the joints between each body and the bodies' lowest common ancestor in
+    /// the tree, plus the independent coordinate of every coupler whose dependent is among them
+    /// (repeated until no coupler adds one). Every other coordinate of their
+    /// [`KinematicTree::body_dependence`] moves all of `bodies` by one and the same rigid motion
+    /// (the ancestor's), so a quantity of their relative geometry, such as a muscle's length,
+    /// has an exactly zero derivative with respect to it. Body indices as in
+    /// [`KinematicTree::body_dependence`] (0 = ground); an empty list gives an empty set.
+    pub fn relative_dependence(&self, bodies: &[usize]) -> Vec<usize> {
+        // parent[b] = (parent body, joint index in topological order); ground has none.
+        let mut parent = vec![None; self.body_count];
+        for (j, joint) in self.joints.iter().enumerate() {
+            parent[joint.child] = Some((joint.parent, j));
+        }
+        let depth = |mut b: usize| {
+            let mut d = 0;
+            while let Some((p, _)) = parent[b] {
+                b = p;
+                d += 1;
+            }
+            d
+        };
+        let up = |b: usize| parent[b].map_or(b, |(p, _)| p);
+        let mut ancestor = None;
+        for &b in bodies {
+            ancestor = Some(match ancestor {
+                None => b,
+                Some(a) => {
+                    let (mut x, mut y) = (a, b);
+                    let (mut dx, mut dy) = (depth(x), depth(y));
+                    while dx > dy {
+                        x = up(x);
+                        dx -= 1;
+                    }
+                    while dy > dx {
+                        y = up(y);
+                        dy -= 1;
+                    }
+                    while x != y {
+                        x = up(x);
+                        y = up(y);
+                    }
+                    x
+                }
+            });
+        }
+        let Some(ancestor) = ancestor else {
+            return Vec::new();
+        };
+        let mut set = Vec::new();
+        for &b in bodies {
+            let mut c = b;
+            while c != ancestor {
+                let Some((p, j)) = parent[c] else { break };
+                set.extend(self.joints[j].transform.coordinates());
+                c = p;
+            }
+        }
+        loop {
+            let before = set.len();
+            for c in &self.couplers {
+                if set.contains(&c.dependent) && !set.contains(&c.independent) {
+                    set.push(c.independent);
+                }
+            }
+            if set.len() == before {
+                break;
+            }
+        }
+        set.sort_unstable();
+        set.dedup();
+        set
+    }
+
     /// Number of bodies including ground.
     pub fn body_count(&self) -> usize {
         self.body_count
@@ -497,6 +571,62 @@ mod tests {
         };
         let fd = (place(q[0] + h) - place(q[0] - h)) / (2.0 * h);
         assert!((d[2][0].apply_point(p) - fd).length() < 1e-8);
+    }
+
+    /// A pelvis on a free joint-like pin chain (coordinates 0, 1), two legs (hip 2, knee 3;
+    /// hip 4) and a coupler that drives coordinate 3 (the knee) from coordinate 0 in one case.
+    #[test]
+    fn relative_dependence_stops_at_the_common_ancestor() {
+        let pin = |parent, child, k| TreeJoint {
+            parent,
+            child,
+            parent_offset: DAffine3::from_translation(DVec3::new(0.0, -0.4, 0.0)),
+            child_offset: DAffine3::IDENTITY,
+            transform: JointType::Pin.transform(&[k]).unwrap(),
+        };
+        // ground 0 → 1 (q0) → pelvis 2 (q1) → femur 3 (q2) → tibia 4 (q3); pelvis → femur' 5 (q4).
+        let joints = vec![
+            pin(0, 1, 0),
+            pin(1, 2, 1),
+            pin(2, 3, 2),
+            pin(3, 4, 3),
+            pin(2, 5, 4),
+        ];
+        let tree = KinematicTree::new(6, 5, joints.clone(), vec![]).unwrap();
+        assert_eq!(tree.body_dependence(4), &[0, 1, 2, 3]);
+        // pelvis → tibia: hip and knee only; the pelvis's own chain moves both rigidly.
+        assert_eq!(tree.relative_dependence(&[2, 4]), vec![2, 3]);
+        // femur → tibia: the knee only.
+        assert_eq!(tree.relative_dependence(&[3, 4, 3]), vec![3]);
+        // across the two legs: ancestor is the pelvis.
+        assert_eq!(tree.relative_dependence(&[4, 5]), vec![2, 3, 4]);
+        // one body, and none.
+        assert_eq!(tree.relative_dependence(&[4]), Vec::<usize>::new());
+        assert_eq!(tree.relative_dependence(&[]), Vec::<usize>::new());
+        // with ground: the whole chain.
+        assert_eq!(tree.relative_dependence(&[0, 4]), vec![0, 1, 2, 3]);
+        // A coupler knee = f(q0): q0 now also bends the knee, so it changes femur → tibia.
+        let coupler = CoordinateCoupler {
+            dependent: 3,
+            independent: 0,
+            function: CoordinateFunction::Linear {
+                slope: 0.5,
+                intercept: 0.0,
+            },
+        };
+        let coupled = KinematicTree::new(6, 5, joints, vec![coupler]).unwrap();
+        assert_eq!(coupled.relative_dependence(&[3, 4]), vec![0, 3]);
+        // And numerically: the tibia's pose relative to the femur does not move with q1
+        // (above the ancestor) but does with q0 through the coupler.
+        let relative = |q: [f64; 5]| {
+            let mut q = q;
+            coupled.apply_couplers(&mut q);
+            let poses = coupled.poses(&q);
+            (poses[3].inverse() * poses[4]).transform_point3(DVec3::new(0.1, -0.2, 0.0))
+        };
+        let base = relative([0.2, 0.3, 0.4, 0.0, 0.1]);
+        assert!((relative([0.2, 0.9, 0.4, 0.0, 0.1]) - base).length() < 1e-15);
+        assert!((relative([0.7, 0.3, 0.4, 0.0, 0.1]) - base).length() > 1e-3);
     }
 
     #[test]

@@ -280,12 +280,14 @@ impl PathModel {
                     range: (s, e),
                 });
             }
-            let mut coordinates: Vec<usize> = points
+            // Only the coordinates that change the bodies' relative placement: the others move
+            // the whole path rigidly, so its length does not depend on them.
+            let bodies: Vec<usize> = points
                 .iter()
                 .map(|p| p.body)
                 .chain(wraps.iter().map(|w| w.body))
-                .flat_map(|b| tree.body_dependence(b).iter().copied())
                 .collect();
+            let mut coordinates = tree.relative_dependence(&bodies);
             for p in &points {
                 if let CompiledKind::Moving(comps) = &p.kind {
                     coordinates.extend(comps.iter().flatten().map(|(k, _, _)| *k));
@@ -322,8 +324,11 @@ impl PathModel {
         self.muscles.len()
     }
 
-    /// The coordinates (sorted indices) muscle `i` can have a moment arm about; its moment arm
-    /// about every other coordinate is exactly zero.
+    /// The coordinates (sorted indices) muscle `i` can have a moment arm about: those that
+    /// change the relative placement of the bodies its points and wraps are on
+    /// ([`KinematicTree::relative_dependence`]) and those its moving points read. Its moment
+    /// arm about every other coordinate is exactly zero (it was round-off, ~1e-17 m, before
+    /// 2026-12-18, for the coordinates above the bodies' common ancestor).
     pub fn muscle_coordinates(&self, i: usize) -> &[usize] {
         &self.muscles[i].coordinates
     }
