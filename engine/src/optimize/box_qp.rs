@@ -457,6 +457,56 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// The sweep's and the study's regime: random static problems just below their maximal
+        /// load (the sliver), at it, and above it. Whatever the exact solver returns carries a
+        /// valid optimality certificate; it solves every problem clarabel solves just below λ*;
+        /// it declines clearly infeasible problems.
+        #[test]
+        fn near_the_maximal_load(
+            p in crate::optimize::static_opt::tests::random_problem(),
+            shrink in prop_oneof![Just(1e-9), Just(1e-6), Just(1e-3)],
+        ) {
+            let lp = crate::optimize::max_load::max_load_lp(&p);
+            prop_assume!(lp.is_ok());
+            let lambda = lp.unwrap().load_factor;
+            prop_assume!(lambda > 1e-6 && lambda < 1e6);
+            let a = p.equilibrium_matrix();
+            let (lo, hi) = p.unknown_bounds();
+            let mut d = vec![2.0; p.n_muscles()];
+            d.extend(p.reserves.iter().map(|r| 2.0 * r.cost_weight));
+            for factor in [1.0 - shrink, 1.0 + 10.0 * shrink] {
+                let b = p.required_generalised_force(lambda * factor);
+                let mut prog = ConicProgram::new(d.len());
+                prog.p_diag.copy_from_slice(&d);
+                for (row, bj) in a.iter().zip(&b) {
+                    prog.add_equality(dense_to_sparse(row), *bj);
+                }
+                prog.add_bounds(&lo, &hi);
+                let reference = prog.solve().unwrap();
+                let solved = matches!(
+                    reference.status,
+                    clarabel::solver::SolverStatus::Solved
+                );
+                match solve_box_qp(&a, &b, &d, &lo, &hi) {
+                    Some(s) => {
+                        assert_kkt(&a, &d, &lo, &hi, &s);
+                        let scale = b.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
+                        prop_assert!(s.max_abs_residual <= 1e-10 * scale);
+                    }
+                    None => prop_assert!(
+                        !(solved && factor < 1.0),
+                        "declined at λ*(1 − {shrink}), clarabel solved it"
+                    ),
+                }
+                if factor > 1.0 && shrink >= 1e-3 {
+                    prop_assert!(solve_box_qp(&a, &b, &d, &lo, &hi).is_none());
+                }
+            }
+        }
+    }
+
     /// Independent optimality check of a returned point: with y from the solver, the bound
     /// multipliers D x − Aᵀy must vanish where x is strictly inside its bounds, be ≥ 0 at a lower
     /// bound and ≤ 0 at an upper bound (tolerance relative to the size of the terms).
