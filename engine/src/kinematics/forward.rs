@@ -382,9 +382,17 @@ impl KinematicTree {
         for j in 0..self.joints.len() {
             let rotations = self.joints[j].transform.rotations(q);
             let local = self.joint_local_with(j, &rotations, q);
-            self.joint_columns(j, q, &rotations, &local, &poses[self.joints[j].parent], d);
+            self.joint_columns(
+                j,
+                q,
+                &rotations,
+                &local,
+                &poses[self.joints[j].parent],
+                d,
+                None,
+            );
         }
-        self.chain_couplers(q, d);
+        self.chain_couplers(q, d, None);
     }
 
     /// [`KinematicTree::poses_into`] and [`KinematicTree::pose_partials_into`] in one pass over
@@ -395,6 +403,31 @@ impl KinematicTree {
         poses: &mut Vec<DAffine3>,
         d: &mut Vec<Vec<AffineDerivative>>,
     ) {
+        self.poses_and_partials_of(q, poses, d, None);
+    }
+
+    /// [`KinematicTree::poses_and_partials_into`] writing only the partial columns a caller
+    /// reads: `columns[body * coordinate_count + k]` as closed by
+    /// [`KinematicTree::close_partial_columns`]. Those columns get the same bits as with
+    /// [`KinematicTree::poses_and_partials_into`]; the others are not written (they stay as they
+    /// were: zero for a `d` shaped here and only ever used with the same `columns`).
+    pub fn poses_and_partials_for_into(
+        &self,
+        q: &[f64],
+        poses: &mut Vec<DAffine3>,
+        d: &mut Vec<Vec<AffineDerivative>>,
+        columns: &[bool],
+    ) {
+        self.poses_and_partials_of(q, poses, d, Some(columns));
+    }
+
+    fn poses_and_partials_of(
+        &self,
+        q: &[f64],
+        poses: &mut Vec<DAffine3>,
+        d: &mut Vec<Vec<AffineDerivative>>,
+        columns: Option<&[bool]>,
+    ) {
         poses.clear();
         poses.resize(self.body_count, DAffine3::IDENTITY);
         self.shape_partials(d);
@@ -403,9 +436,45 @@ impl KinematicTree {
             let local = self.joint_local_with(j, &rotations, q);
             let parent = poses[joint.parent];
             poses[joint.child] = parent * local;
-            self.joint_columns(j, q, &rotations, &local, &parent, d);
+            self.joint_columns(j, q, &rotations, &local, &parent, d, columns);
         }
-        self.chain_couplers(q, d);
+        self.chain_couplers(q, d, columns);
+    }
+
+    /// Closes a set of wanted pose-partial columns (`columns[body * coordinate_count + k]`,
+    /// within [`KinematicTree::body_dependence`]) under what computing them reads: a child's
+    /// column k reads its parent's column k, and a coupler's independent column reads the
+    /// dependent's column of the same body. Returns the closed set.
+    pub fn close_partial_columns(&self, mut columns: Vec<bool>) -> Vec<bool> {
+        let n = self.coordinate_count;
+        loop {
+            let mut changed = false;
+            for (j, joint) in self.joints.iter().enumerate().rev() {
+                for &(k, kind) in &self.columns[j] {
+                    let parent = joint.parent * n + k;
+                    if columns[joint.child * n + k]
+                        && kind != Column::Coupled
+                        && self.depends[parent]
+                        && !columns[parent]
+                    {
+                        columns[parent] = true;
+                        changed = true;
+                    }
+                }
+            }
+            for c in &self.couplers {
+                for b in 0..self.body_count {
+                    let (ind, dep) = (b * n + c.independent, b * n + c.dependent);
+                    if columns[ind] && self.depends[dep] && !columns[dep] {
+                        columns[dep] = true;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return columns;
+            }
+        }
     }
 
     /// Reshapes `d` to bodies × coordinates of zeros unless it has that shape already.
@@ -418,7 +487,9 @@ impl KinematicTree {
 
     /// The pose-partial columns of joint `j`'s child (before couplers), by the product rule
     /// from its parent's (`parent_pose` = the parent's global pose) and the joint's own
-    /// ∂X_FM/∂q_k (`rotations` and `local` of the joint at `q`).
+    /// ∂X_FM/∂q_k (`rotations` and `local` of the joint at `q`); only the `columns` wanted
+    /// when given.
+    #[allow(clippy::too_many_arguments)]
     fn joint_columns(
         &self,
         j: usize,
@@ -427,7 +498,9 @@ impl KinematicTree {
         local: &DAffine3,
         parent_pose: &DAffine3,
         d: &mut [Vec<AffineDerivative>],
+        columns: Option<&[bool]>,
     ) {
+        let n = self.coordinate_count;
         let joint = &self.joints[j];
         let right = self.child_offset_inverse[j];
         let left = joint.parent_offset;
@@ -439,6 +512,9 @@ impl KinematicTree {
             (&b[0], &mut a[joint.child])
         };
         for &(k, column) in &self.columns[j] {
+            if columns.is_some_and(|c| !c[joint.child * n + k]) {
+                continue;
+            }
             if column == Column::Coupled {
                 // Only a coupler's chain rule writes this column.
                 child[k] = AffineDerivative::ZERO;
@@ -458,13 +534,15 @@ impl KinematicTree {
     }
 
     /// Chain rule through couplers: d/dq_i += f'(q_i)·∂/∂q_dep, for the bodies whose column of
-    /// the dependent can be non-zero.
-    fn chain_couplers(&self, q: &[f64], d: &mut [Vec<AffineDerivative>]) {
+    /// the dependent can be non-zero (only the independent `columns` wanted when given).
+    fn chain_couplers(&self, q: &[f64], d: &mut [Vec<AffineDerivative>], columns: Option<&[bool]>) {
         let n = self.coordinate_count;
         for c in &self.couplers {
             let slope = c.function.value_and_slope(q[c.independent]).1;
             for (b, body) in d.iter_mut().enumerate() {
-                if !self.depends[b * n + c.dependent] {
+                if !self.depends[b * n + c.dependent]
+                    || columns.is_some_and(|w| !w[b * n + c.independent])
+                {
                     continue;
                 }
                 let dep = body[c.dependent];
@@ -627,6 +705,52 @@ mod tests {
         let base = relative([0.2, 0.3, 0.4, 0.0, 0.1]);
         assert!((relative([0.2, 0.9, 0.4, 0.0, 0.1]) - base).length() < 1e-15);
         assert!((relative([0.7, 0.3, 0.4, 0.0, 0.1]) - base).length() > 1e-3);
+    }
+
+    #[test]
+    fn wanted_partial_columns_have_the_bits_of_all_columns() {
+        let pin = |parent, child, k| TreeJoint {
+            parent,
+            child,
+            parent_offset: DAffine3::from_translation(DVec3::new(0.0, -0.4, 0.1)),
+            child_offset: DAffine3::from_translation(DVec3::new(0.02, 0.0, 0.0)),
+            transform: JointType::Pin.transform(&[k]).unwrap(),
+        };
+        let joints = vec![pin(0, 1, 0), pin(1, 2, 1), pin(2, 3, 2), pin(3, 4, 3)];
+        let coupler = CoordinateCoupler {
+            dependent: 3,
+            independent: 2,
+            function: CoordinateFunction::Linear {
+                slope: -0.7,
+                intercept: 0.05,
+            },
+        };
+        let tree = KinematicTree::new(5, 4, joints, vec![coupler]).unwrap();
+        let n = 4;
+        let mut wanted = vec![false; 5 * n];
+        wanted[4 * n + 2] = true; // body 4 about q2, which also drives q3 through the coupler
+        let closed = tree.close_partial_columns(wanted);
+        let set: Vec<(usize, usize)> = (0..5 * n)
+            .filter(|i| closed[*i])
+            .map(|i| (i / n, i % n))
+            .collect();
+        assert_eq!(set, vec![(3, 2), (4, 2), (4, 3)]);
+        let mut q = vec![0.1, 0.2, 0.3, 0.0];
+        tree.apply_couplers(&mut q);
+        let (mut poses, mut all) = (Vec::new(), Vec::new());
+        tree.poses_and_partials_into(&q, &mut poses, &mut all);
+        let (mut poses2, mut some) = (Vec::new(), Vec::new());
+        tree.poses_and_partials_for_into(&q, &mut poses2, &mut some, &closed);
+        assert_eq!(poses, poses2);
+        for (b, k) in set {
+            assert_eq!(all[b][k], some[b][k], "body {b} about q{k}");
+        }
+        assert_eq!(
+            some[4][0],
+            AffineDerivative::ZERO,
+            "unwanted columns are not written"
+        );
+        assert_ne!(all[4][0], AffineDerivative::ZERO);
     }
 
     #[test]

@@ -90,7 +90,7 @@ impl PathModel {
         qs.clear();
         qs.extend_from_slice(q);
         tree.apply_couplers(qs);
-        tree.poses_and_partials_into(qs, poses, partials);
+        tree.poses_and_partials_for_into(qs, poses, partials, self.partial_columns());
         for (i, length) in out.lengths.iter_mut().enumerate() {
             let arms = &mut out.moment_arms[i * n..(i + 1) * n];
             *length = self.muscle_values(i, qs, poses, partials, history, work, false, arms);

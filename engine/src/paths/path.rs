@@ -174,6 +174,9 @@ impl WrapHistory {
 pub struct PathModel {
     tree: KinematicTree,
     muscles: Vec<CompiledMuscle>,
+    /// The pose-partial columns the muscles read (`body * coordinate_count + k`), closed by
+    /// [`KinematicTree::close_partial_columns`].
+    partial_columns: Vec<bool>,
     names: Vec<String>,
     mode: WrapMode,
 }
@@ -301,12 +304,36 @@ impl PathModel {
                 coordinates,
             });
         }
+        let n = tree.coordinate_count();
+        let mut wanted = vec![false; tree.body_count() * n];
+        for m in &muscles {
+            let bodies = m
+                .points
+                .iter()
+                .map(|p| p.body)
+                .chain(m.wraps.iter().map(|w| w.body));
+            for b in bodies {
+                for &k in &m.coordinates {
+                    if tree.depends_on(b, k) {
+                        wanted[b * n + k] = true;
+                    }
+                }
+            }
+        }
+        let partial_columns = tree.close_partial_columns(wanted);
         Ok(PathModel {
             tree,
             muscles,
+            partial_columns,
             names: model.muscles.iter().map(|m| m.name.clone()).collect(),
             mode: model.wrap_mode,
         })
+    }
+
+    /// The pose-partial columns the muscles read (`body * coordinate_count + k`), for
+    /// [`KinematicTree::poses_and_partials_for_into`].
+    pub fn partial_columns(&self) -> &[bool] {
+        &self.partial_columns
     }
 
     /// The body tree the paths are evaluated on.
