@@ -350,14 +350,20 @@ mod tests {
     use proptest::prelude::*;
 
     /// The same QP by clarabel (interior point, tolerances 1e-11).
-    fn by_clarabel(a: &[Vec<f64>], b: &[f64], d: &[f64], lo: &[f64], hi: &[f64]) -> Vec<f64> {
+    fn by_clarabel(
+        a: &[Vec<f64>],
+        b: &[f64],
+        d: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> crate::optimize::static_opt::ConicOutcome {
         let mut prog = ConicProgram::new(d.len());
         prog.p_diag.copy_from_slice(d);
         for (row, bj) in a.iter().zip(b) {
             prog.add_equality(dense_to_sparse(row), *bj);
         }
         prog.add_bounds(lo, hi);
-        prog.solve().unwrap().x
+        prog.solve().unwrap()
     }
 
     #[test]
@@ -450,7 +456,7 @@ mod tests {
             let scale = b.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
             prop_assert!(s.max_abs_residual <= 1e-10 * scale);
             for x in &s.x { prop_assert!((0.0..=1.0).contains(x)); }
-            let c = by_clarabel(&a, &b, &d, &lo, &hi);
+            let c = by_clarabel(&a, &b, &d, &lo, &hi).x;
             let cost = |x: &[f64]| x.iter().zip(&d).map(|(xi, di)| 0.5 * di * xi * xi).sum::<f64>();
             prop_assert!(cost(&s.x) <= cost(&c) + 1e-9, "{} vs {}", cost(&s.x), cost(&c));
             for (p, q) in s.x.iter().zip(&c) { prop_assert!((p - q).abs() < 1e-5, "{p} vs {q}"); }
@@ -478,13 +484,7 @@ mod tests {
             d.extend(p.reserves.iter().map(|r| 2.0 * r.cost_weight));
             for factor in [1.0 - shrink, 1.0 + 10.0 * shrink] {
                 let b = p.required_generalised_force(lambda * factor);
-                let mut prog = ConicProgram::new(d.len());
-                prog.p_diag.copy_from_slice(&d);
-                for (row, bj) in a.iter().zip(&b) {
-                    prog.add_equality(dense_to_sparse(row), *bj);
-                }
-                prog.add_bounds(&lo, &hi);
-                let reference = prog.solve().unwrap();
+                let reference = by_clarabel(&a, &b, &d, &lo, &hi);
                 let solved = matches!(
                     reference.status,
                     clarabel::solver::SolverStatus::Solved
@@ -573,13 +573,7 @@ mod tests {
                     })
                     .collect();
                 let (b, d, lo, hi) = (vec("b"), vec("d"), vec("lo"), vec("hi"));
-                let mut prog = ConicProgram::new(d.len());
-                prog.p_diag.copy_from_slice(&d);
-                for (row, bj) in a.iter().zip(&b) {
-                    prog.add_equality(dense_to_sparse(row), *bj);
-                }
-                prog.add_bounds(&lo, &hi);
-                let reference = prog.solve().unwrap();
+                let reference = by_clarabel(&a, &b, &d, &lo, &hi);
                 let clarabel_solved = matches!(
                     reference.status,
                     clarabel::solver::SolverStatus::Solved

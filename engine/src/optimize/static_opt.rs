@@ -169,17 +169,11 @@ pub fn solve_static(
                 out.status,
                 SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible
             ) {
-                let shortfalls = diagnose_infeasibility(problem, load_factor)?;
-                if !shortfalls.is_empty() {
-                    return Err(OptimizeError::Infeasible {
-                        load_factor,
-                        shortfalls,
-                    });
-                }
-                return Err(OptimizeError::Solver {
-                    status: format!("{status_text} (but the phase-1 LP finds no shortfall)"),
-                    stage: format!("solving static optimisation at load factor {load_factor}"),
-                });
+                return Err(infeasible_or(
+                    problem,
+                    load_factor,
+                    format!("{status_text} (but the phase-1 LP finds no shortfall)"),
+                ));
             }
             // Whatever the status, polish the last iterate and judge it by its own residual.
             let mut x: Vec<f64> = out.x[..nx].to_vec();
@@ -201,19 +195,11 @@ pub fn solve_static(
     let max_abs_residual = residual.iter().fold(0.0_f64, |acc, r| acc.max(r.abs()));
     let scale = b_eq.iter().fold(1.0_f64, |acc, b| acc.max(b.abs()));
     if max_abs_residual > EQUILIBRIUM_TOLERANCE * scale {
-        let shortfalls = diagnose_infeasibility(problem, load_factor)?;
-        if !shortfalls.is_empty() {
-            return Err(OptimizeError::Infeasible {
-                load_factor,
-                shortfalls,
-            });
-        }
-        return Err(OptimizeError::Solver {
-            status: format!(
-                "{status_text}; equilibrium residual {max_abs_residual:e} after polishing"
-            ),
-            stage: format!("solving static optimisation at load factor {load_factor}"),
-        });
+        return Err(infeasible_or(
+            problem,
+            load_factor,
+            format!("{status_text}; equilibrium residual {max_abs_residual:e} after polishing"),
+        ));
     }
     let activation_cost: f64 = activations.iter().map(|a| a.abs().powf(p)).sum();
     let reserve_cost: f64 = reserve_controls
@@ -242,6 +228,23 @@ pub fn solve_static(
         converged,
         iterations,
     })
+}
+
+/// The error of a static optimisation that produced no balanced solution: the phase-1 LP's
+/// shortfalls ([`OptimizeError::Infeasible`]) when it finds any, else a solver error with
+/// `status`; an error of the phase-1 LP itself is returned as it is.
+fn infeasible_or(problem: &StaticProblem, load_factor: f64, status: String) -> OptimizeError {
+    match diagnose_infeasibility(problem, load_factor) {
+        Ok(shortfalls) if !shortfalls.is_empty() => OptimizeError::Infeasible {
+            load_factor,
+            shortfalls,
+        },
+        Ok(_) => OptimizeError::Solver {
+            status,
+            stage: format!("solving static optimisation at load factor {load_factor}"),
+        },
+        Err(e) => e,
+    }
 }
 
 /// Phase-1 LP at load factor λ: minimise Σ_j (s⁺_j + s⁻_j) subject to
