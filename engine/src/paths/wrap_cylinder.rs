@@ -28,7 +28,9 @@ pub fn check_cylinder(cyl: &WrapCylinder) -> Result<(), WrapShapeError> {
 
 /// OpenSim `WrapMath::IntersectLines`: closest points of the lines p1→p2 and p3→p4.
 /// Returns (point on line 1, its parameter as a fraction of |p2−p1|, point on line 2), or `None`
-/// for parallel lines (OpenSim returns false there).
+/// for parallel lines (OpenSim returns false there). Inlined so that a caller that uses only
+/// some outputs does not pay for the others (the outputs it uses keep their bits).
+#[inline(always)]
 fn intersect_lines(p1: DVec3, p2: DVec3, p3: DVec3, p4: DVec3) -> Option<(DVec3, f64, DVec3)> {
     let v1 = p2 - p1;
     let mag1 = v1.length();
