@@ -2,7 +2,7 @@
 //! "Simulation", eqs 5–7; docs/algorithms.md §A10 and §C).
 //!
 //! * `problem`: the static problem in plain matrices and its sign convention.
-//! * `box_qp`: the exact solver of the p = 2 static optimisation (dual semismooth Newton).
+//! * `box_qp`: the exact solver of the p = 2 static optimisation (Goldfarb–Idnani dual active set).
 //! * `static_opt`: min Σ a^p + Σ (τ/F_opt)² subject to equilibrium, with infeasibility
 //!   diagnosis.
 //! * [`max_load`]: the maximal load factor as one LP, its duals, and the paper's bisection.

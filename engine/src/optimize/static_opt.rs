@@ -10,8 +10,8 @@
 //! ```
 //!
 //! * p = 2 (the paper, OpenSim default): a strictly convex QP (every reserve weight > 0), solved
-//!   exactly by the dual semismooth Newton method of [`super::box_qp`], which certifies its own
-//!   optimum; when it declines (infeasible problem, a zero reserve weight) clarabel solves it.
+//!   exactly by Goldfarb and Idnani's dual active-set method ([`super::box_qp`]), whose answer
+//!   is checked; when it declines (infeasible problem, a zero reserve weight) clarabel solves it.
 //! * p = 1: an LP (activations are non-negative so Σ|a| = Σ a); the optimum may be non-unique and
 //!   the interior-point solver then returns a point inside the optimal face.
 //! * p > 1, p ≠ 2: exact conic reformulation a_i^p ≤ s_i ⇔ (s_i, 1, a_i) in the 3-D power cone
@@ -88,7 +88,7 @@ pub struct StaticSolution {
 }
 
 /// `solver_status` of a solution from the exact p = 2 solver ([`super::box_qp`]).
-pub const EXACT_QP_STATUS: &str = "Solved (exact dual Newton)";
+pub const EXACT_QP_STATUS: &str = "Solved (exact dual active set)";
 
 /// Residual (N·m or N) below which an equality is considered satisfied after polishing.
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-8;
@@ -144,7 +144,7 @@ pub fn solve_static(
             prog.power_cones.push((1.0 / p, nx + i, i));
         }
     }
-    // p = 2: the exact dual Newton solver first (it certifies its own optimum); the interior
+    // p = 2: the exact dual active-set solver first (it checks its own optimum); the interior
     // point method when it declines (infeasible, a zero reserve weight, iteration cap).
     let exact = if (p - 2.0).abs() <= 1e-12 {
         solve_box_qp(&a_eq, &b_eq, &prog.p_diag, &lo, &hi)
