@@ -131,6 +131,24 @@ impl Spiral {
         (self.radius * self.theta).hypot(self.axial.length())
     }
 
+    /// OpenSim's sample count n = ⌊length / 2 mm⌋ from sqrt(a² + b²) instead of
+    /// `hypot(a, b)` ([`Spiral::length`]), when that cannot change it: both are within a few
+    /// units in the last place of the helix length, so if length / 2 mm is further than
+    /// 1e-9·(1 + itself) from a whole number, both floors are the same. `None` where it is
+    /// that close, or not finite (then the caller takes [`Spiral::length`]).
+    fn sample_count_away_from_steps(&self) -> Option<usize> {
+        let (a, b) = (self.radius * self.theta, self.axial.length());
+        let q = (a * a + b * b).sqrt() / 0.002;
+        // Below 2^53 the truncating cast is the floor, and exact back in f64 (no libm call).
+        if !(0.0..9.0e15).contains(&q) {
+            return None;
+        }
+        let n = q as usize;
+        let whole = n as f64;
+        let margin = 1e-9 * (1.0 + q);
+        (q - whole > margin && whole + 1.0 - q > margin).then_some(n)
+    }
+
     /// OpenSim `_calc_spiral_wrap_point` at fraction `t`.
     fn point(&self, t: f64) -> DVec3 {
         self.point_from(self.turned(t), t)
@@ -158,14 +176,65 @@ impl Spiral {
 /// slope of acos is at least 1 in magnitude), so cosines further apart than the threshold plus
 /// a margin far above acos's rounding (1e-9 rad) always mean an adjustment, as the angles would
 /// say.
+///
+/// The intersection is [`intersect_lines`] with its second line's direction written out: for a
+/// finite r, (r.x − r.x, r.y − r.y) is exactly (+0, +0), so the line's unit direction is exactly
+/// (+0, +0, Δz/|Δz|) and its two zero divisions need not run. Every other operation is the
+/// general function's, in its order, so the bits are the same
+/// (`adjusting_matches_the_general_intersection`); a non-finite r takes the general function.
+#[inline(always)]
 fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
+    if !tangent_angles_differ(pt, *r, w) {
+        return false;
+    }
+    let p_a = DVec3::new(r.x, r.y, pt.z);
+    let v1 = w - pt;
+    let mag1 = v1.length();
+    let dz = w.z - pt.z;
+    let mag2 = (dz * dz).sqrt();
+    if !(r.is_finite() && mag1 != 0.0 && mag2 != 0.0 && mag2.is_finite()) {
+        // The general function decides these (a zero line, a non-finite point or height).
+        let w_a = DVec3::new(r.x, r.y, w.z);
+        if let Some((_, _, int)) = intersect_lines(pt, w, p_a, w_a) {
+            *r += 1.5 * (int - *r);
+        }
+        return true;
+    }
+    let v1 = v1 / mag1;
+    let v2 = DVec3::new(0.0, 0.0, dz / mag2);
+    let cross = v1.cross(v2);
+    let denom = cross.length_squared();
+    if denom.abs() <= 2e-13 {
+        return true;
+    }
+    let d = p_a - pt;
+    let t = d.dot(v1.cross(cross)) / denom;
+    let int = p_a + t * v2;
+    *r += 1.5 * (int - *r);
+    true
+}
+
+/// Whether the angles with the axis of (r − pt) and (w − r) differ by more than OpenSim's
+/// tangency threshold (the test of [`adjust_tangent_point`]).
+#[inline(always)]
+fn tangent_angles_differ(pt: DVec3, r: DVec3, w: DVec3) -> bool {
     let dn = DVec3::Z;
-    let pr = (*r - pt).normalize_or_zero();
-    let rw = (w - *r).normalize_or_zero();
+    let pr = (r - pt).normalize_or_zero();
+    let rw = (w - r).normalize_or_zero();
     let (a, b) = (pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0));
     // NaN cosines are not "far apart": they go to the angle test, as before.
     let far_apart = (a - b).abs() > TANGENCY_THRESHOLD + 1e-9;
-    if !far_apart && (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD {
+    far_apart || {
+        let within = (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD;
+        !within
+    }
+}
+
+/// [`adjust_tangent_point`] through the general [`intersect_lines`]: the reference its
+/// specialisation is tested against.
+#[cfg(test)]
+fn adjust_tangent_point_general(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
+    if !tangent_angles_differ(pt, *r, w) {
         return false;
     }
     let p_a = DVec3::new(r.x, r.y, pt.z);
@@ -199,9 +268,9 @@ fn refine_tangent_heights(
     let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
     let mut built = plane(r1, r2);
     let mut sp = Spiral::new(r1, r2, radius, long_wrap);
-    // The plane parts of the two sampled points, kept while the plane and the sample count n
-    // stay the same (they are then the same function of the same inputs).
-    let mut turned: Option<(usize, DVec3, DVec3)> = None;
+    // The plane parts of the two sampled points, kept with t = 1/n while the plane and the
+    // sample count n stay the same (they are then the same function of the same inputs).
+    let mut turned: Option<(usize, f64, DVec3, DVec3)> = None;
     for _ in 0..MAX_TANGENCY_ITERATIONS {
         if plane(r1, r2) == built {
             sp = sp.at_heights(r1.z, r2.z);
@@ -210,18 +279,26 @@ fn refine_tangent_heights(
             sp = Spiral::new(r1, r2, radius, long_wrap);
             turned = None;
         }
-        let length = sp.length();
-        let n = (length / 0.002) as usize;
-        if n < 2 || !length.is_finite() {
+        let n = match sp.sample_count_away_from_steps() {
+            Some(n) => n,
+            None => {
+                let length = sp.length();
+                if !length.is_finite() {
+                    break;
+                }
+                (length / 0.002) as usize
+            }
+        };
+        if n < 2 {
             break;
         }
-        let t = 1.0 / n as f64;
-        let (u1, u2) = match turned {
-            Some((kept_n, u1, u2)) if kept_n == n => (u1, u2),
+        let (t, u1, u2) = match turned {
+            Some((kept_n, t, u1, u2)) if kept_n == n => (t, u1, u2),
             _ => {
-                let pair = (sp.turned(t), sp.turned(1.0 - t));
-                turned = Some((n, pair.0, pair.1));
-                pair
+                let t = 1.0 / n as f64;
+                let (u1, u2) = (sp.turned(t), sp.turned(1.0 - t));
+                turned = Some((n, t, u1, u2));
+                (t, u1, u2)
             }
         };
         let z1 = r1.z;

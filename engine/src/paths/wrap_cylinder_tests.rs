@@ -618,3 +618,105 @@ proptest! {
         }
     }
 }
+
+/// A coordinate for the bit-equality tests: mostly ordinary, sometimes a signed zero, a
+/// shared value, or not finite.
+fn arb_coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        12 => -3.0..3.0f64,
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(1.0),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+    ]
+}
+
+fn arb_any_point() -> impl Strategy<Value = DVec3> {
+    (arb_coordinate(), arb_coordinate(), arb_coordinate()).prop_map(|(x, y, z)| DVec3::new(x, y, z))
+}
+
+/// Bits of a point, with every NaN the same (which NaN an operation gives is not a result).
+fn point_bits(p: DVec3) -> [u64; 3] {
+    p.to_array().map(|c| {
+        if c.is_nan() {
+            f64::NAN.to_bits()
+        } else {
+            c.to_bits()
+        }
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    /// The specialised intersection of `adjust_tangent_point` gives the general
+    /// `intersect_lines`' bits: ordinary points, the sampled point nearly in line with the
+    /// segment (inside and just outside the 0.1° band), equal heights, signed zeros, NaN and
+    /// infinity.
+    #[test]
+    fn adjusting_matches_the_general_intersection(
+        pt in arb_any_point(), r0 in arb_any_point(), w_any in arb_any_point(),
+        kind in 0usize..4, along in 0.01..2.0f64, off in -1e-3..1e-3f64,
+    ) {
+        let w = match kind {
+            0 => w_any,
+            // Nearly in line with pt → r: both angle branches.
+            1 => r0 + along * (r0 - pt) + DVec3::new(0.0, 0.0, off),
+            // The same height as pt (the general function's zero second line).
+            2 => DVec3::new(w_any.x, w_any.y, pt.z),
+            _ => DVec3::new(r0.x, r0.y, w_any.z),
+        };
+        let (mut fast, mut general) = (r0, r0);
+        let moved_fast = adjust_tangent_point(pt, &mut fast, w);
+        let moved_general = adjust_tangent_point_general(pt, &mut general, w);
+        prop_assert_eq!(moved_fast, moved_general);
+        prop_assert_eq!(point_bits(fast), point_bits(general), "pt {} r {} w {}", pt, r0, w);
+    }
+
+    /// The sample count from sqrt(a² + b²) is OpenSim's ⌊hypot(a, b) / 2 mm⌋ whenever it is
+    /// given, lengths at and around whole multiples of 2 mm included.
+    #[test]
+    fn sample_count_matches_the_floor_of_the_helix_length(
+        radius in 1e-3..0.2f64, theta in 0.0..6.3f64, rise in -0.3..0.3f64,
+        step in 0u32..200, ulps in -4i64..5, on_step in proptest::bool::ANY,
+    ) {
+        let mut sp = Spiral::new(
+            DVec3::new(radius, 0.0, 0.0),
+            DVec3::new(radius * theta.cos(), radius * theta.sin(), rise),
+            radius,
+            false,
+        );
+        if on_step {
+            // A rise that puts the length a few units in the last place from k · 2 mm.
+            let target = f64::from_bits((f64::from(step) * 0.002).to_bits().saturating_add_signed(ulps));
+            let arc = sp.radius * sp.theta;
+            if target > arc {
+                sp = sp.at_heights(0.0, (target * target - arc * arc).sqrt());
+            }
+        }
+        let exact = (sp.length() / 0.002) as usize;
+        if let Some(n) = sp.sample_count_away_from_steps() {
+            prop_assert_eq!(n, exact, "length {}", sp.length());
+        }
+    }
+}
+
+/// The quick sample count declines on a whole step and answers off it.
+#[test]
+fn sample_count_declines_on_a_whole_step() {
+    let sp = Spiral::new(DVec3::X, DVec3::new(-1.0, 0.0, 0.0), 1.0, false);
+    // Length π: 1570.79… steps of 2 mm.
+    assert_eq!(sp.sample_count_away_from_steps(), Some(1570));
+    let flat = Spiral::new(
+        DVec3::X,
+        DVec3::Y,
+        0.004 / std::f64::consts::FRAC_PI_2,
+        false,
+    );
+    assert_eq!(
+        flat.sample_count_away_from_steps(),
+        None,
+        "length 4 mm: on the step n = 2"
+    );
+}
