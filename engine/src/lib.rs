@@ -18,3 +18,4 @@ pub mod prelude;
 pub mod rom;
 pub mod scene;
 pub mod sweep;
+pub mod text_position;

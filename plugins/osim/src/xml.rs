@@ -2,6 +2,7 @@
 //! and number parsing that refuses NaN and infinities with a positioned error.
 
 use glam::DVec3;
+use paleomech_engine::text_position::LineIndex;
 use roxmltree::{Document, Node};
 
 use crate::error::{ImportWarning, OsimError, WarningKind};
@@ -43,6 +44,8 @@ pub const SILENT: &[&str] = &[
 /// The importer's context: the document, the file name used in messages, the warnings so far.
 pub struct Ctx<'a, 'input> {
     pub doc: &'a Document<'input>,
+    /// Where the lines of `doc`'s text start ([`LineIndex::new`] of `doc.input_text()`).
+    pub lines: LineIndex,
     pub file: String,
     pub warnings: Vec<ImportWarning>,
     /// Elements skipped because they cannot change a result (see [`SILENT`]).
@@ -150,7 +153,7 @@ impl<'a, 'input> Ctx<'a, 'input> {
     pub fn line(&self, n: Node) -> u32 {
         n.ancestors()
             .find_map(|a| a.attribute(LINE_ATTR).and_then(|l| l.parse().ok()))
-            .unwrap_or_else(|| self.doc.text_pos_at(n.range().start).row)
+            .unwrap_or_else(|| self.text_pos(n).0)
     }
 
     /// 1-based line and column of an element (column 1 for upgraded 3.x elements).
@@ -158,8 +161,12 @@ impl<'a, 'input> Ctx<'a, 'input> {
         if n.ancestors().any(|a| a.attribute(LINE_ATTR).is_some()) {
             return (self.line(n), 1);
         }
-        let p = self.doc.text_pos_at(n.range().start);
-        (p.row, p.col)
+        self.text_pos(n)
+    }
+
+    /// 1-based (line, column) of where element `n` starts in `doc`'s text.
+    fn text_pos(&self, n: Node) -> (u32, u32) {
+        self.lines.position(self.doc.input_text(), n.range().start)
     }
 
     /// An error at element `n`.

@@ -10,6 +10,7 @@ use std::path::{Component, Path};
 use std::sync::Arc;
 
 use super::error::MjcfImportError;
+use paleomech_engine::text_position::LineIndex;
 
 /// Deepest include nesting accepted (a cycle is reported before this).
 const MAX_INCLUDE_DEPTH: usize = 16;
@@ -92,7 +93,8 @@ fn parse_document(text: &str, file: &str) -> Result<El, MjcfImportError> {
         }
     })?;
     let file: Arc<str> = Arc::from(file);
-    let root = convert(&doc, doc.root_element(), &file);
+    let lines = LineIndex::new(text);
+    let root = convert(&doc, &lines, doc.root_element(), &file);
     if root.name != "mujoco" {
         return Err(root.error(format!(
             "the root element is <{}>; an MJCF file starts with <mujoco>",
@@ -102,8 +104,13 @@ fn parse_document(text: &str, file: &str) -> Result<El, MjcfImportError> {
     Ok(root)
 }
 
-fn convert(doc: &roxmltree::Document, node: roxmltree::Node, file: &Arc<str>) -> El {
-    let pos = doc.text_pos_at(node.range().start);
+fn convert(
+    doc: &roxmltree::Document,
+    lines: &LineIndex,
+    node: roxmltree::Node,
+    file: &Arc<str>,
+) -> El {
+    let (line, column) = lines.position(doc.input_text(), node.range().start);
     El {
         name: node.tag_name().name().to_string(),
         attrs: node
@@ -113,11 +120,11 @@ fn convert(doc: &roxmltree::Document, node: roxmltree::Node, file: &Arc<str>) ->
         children: node
             .children()
             .filter(|c| c.is_element())
-            .map(|c| convert(doc, c, file))
+            .map(|c| convert(doc, lines, c, file))
             .collect(),
         file: file.clone(),
-        line: pos.row,
-        column: pos.col,
+        line,
+        column,
     }
 }
 

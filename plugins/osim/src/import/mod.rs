@@ -113,6 +113,7 @@ pub fn import_osim_str(
     let doc = upgraded_doc.as_ref().unwrap_or(&original);
     let mut ctx = Ctx {
         doc,
+        lines: paleomech_engine::text_position::LineIndex::new(doc.input_text()),
         file,
         warnings: Vec::new(),
         ignored: Vec::new(),

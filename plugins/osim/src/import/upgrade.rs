@@ -26,6 +26,7 @@ use roxmltree::{Document, Node};
 
 use crate::error::OsimError;
 use crate::xml::{LINE_ATTR, child, elements, tag, text};
+use paleomech_engine::text_position::LineIndex;
 
 /// The `Version` attribute of the root `<OpenSimDocument>` (None when absent).
 pub fn document_version(doc: &Document, file: &str) -> Result<Option<u32>, OsimError> {
@@ -90,6 +91,7 @@ const INERTIA: [&str; 6] = [
 
 struct Writer<'a, 'i> {
     doc: &'a Document<'i>,
+    lines: LineIndex,
     file: &'a str,
     out: String,
     ground: String,
@@ -104,7 +106,9 @@ fn esc(s: &str) -> String {
 
 impl Writer<'_, '_> {
     fn line(&self, n: Node) -> u32 {
-        self.doc.text_pos_at(n.range().start).row
+        self.lines
+            .position(self.doc.input_text(), n.range().start)
+            .0
     }
 
     fn err(&self, n: Node, message: String) -> OsimError {
@@ -361,6 +365,7 @@ pub fn to_v4(doc: &Document, file: &str) -> Result<String, OsimError> {
         .copied();
     let mut w = Writer {
         doc,
+        lines: LineIndex::new(doc.input_text()),
         file,
         out: String::with_capacity(doc.input_text().len()),
         ground: ground
