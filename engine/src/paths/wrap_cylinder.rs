@@ -149,6 +149,21 @@ impl Spiral {
         (q - whole > margin && whole + 1.0 - q > margin).then_some(n)
     }
 
+    /// The squared axial rises Δz² (as `axial.z * axial.z`) for which this spiral's plane
+    /// keeps OpenSim's sample count `n`: those that put the helix length between
+    /// 2 mm · (n + 10⁻⁶) and 2 mm · (n + 1 − 10⁻⁶). Rounding moves the bounds and the length by
+    /// about 10⁻¹⁶ of L², far inside that band for any n below 10⁶ (a 2 km helix), so a rise
+    /// inside them gives ⌊length / 2 mm⌋ = n. An empty range (lo > hi) for larger n.
+    fn rises_keeping_sample_count(&self, n: usize) -> (f64, f64) {
+        if n >= 1_000_000 {
+            return (f64::INFINITY, f64::NEG_INFINITY);
+        }
+        let arc = self.radius * self.theta;
+        let lo = 0.002 * (n as f64 + 1e-6);
+        let hi = 0.002 * (n as f64 + 1.0 - 1e-6);
+        (lo * lo - arc * arc, hi * hi - arc * arc)
+    }
+
     /// OpenSim `_calc_spiral_wrap_point` at fraction `t`.
     fn point(&self, t: f64) -> DVec3 {
         self.point_from(self.turned(t), t)
@@ -166,16 +181,27 @@ impl Spiral {
     }
 }
 
+/// What the tangency refinement keeps for one spiral plane and sample count n: t = 1/n, the
+/// plane parts of the points at t and 1 − t ([`Spiral::turned`]), and the squared axial rises
+/// for which n is certainly the same ([`Spiral::rises_keeping_sample_count`]).
+#[derive(Clone, Copy)]
+struct KeptSamples {
+    n: usize,
+    t: f64,
+    u1: DVec3,
+    u2: DVec3,
+    rise_sq_lo: f64,
+    rise_sq_hi: f64,
+}
+
 /// OpenSim `_adjust_tangent_point`: if the angles with the axis of (r − pt) and (w − r) differ
 /// by more than 0.1°, move r by 1.5× its axial offset to where the line pt → w passes the
 /// axis-parallel line through r, and return true. When those lines are parallel OpenSim's
 /// `IntersectLines` leaves its output unset; r is then not moved, but the call still counts as
 /// an adjustment (OpenSim sets its flag regardless).
 ///
-/// The angles are only computed when the cosines are close: |acos a − acos b| ≥ |a − b| (the
-/// slope of acos is at least 1 in magnitude), so cosines further apart than the threshold plus
-/// a margin far above acos's rounding (1e-9 rad) always mean an adjustment, as the angles would
-/// say.
+/// The angles are only computed when a bracket of their difference from the cosines cannot
+/// decide ([`cosines_differ`]).
 ///
 /// The intersection is [`intersect_lines`] with its second line's direction written out: for a
 /// finite r, (r.x − r.x, r.y − r.y) is exactly (+0, +0), so the line's unit direction is exactly
@@ -201,7 +227,13 @@ fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
         return true;
     }
     let v1 = v1 / mag1;
-    let v2 = DVec3::new(0.0, 0.0, dz / mag2);
+    // dz / |dz| is exactly ±1: the division only runs where the root is not |dz| exactly.
+    let e = if mag2 == dz.abs() {
+        1.0f64.copysign(dz)
+    } else {
+        dz / mag2
+    };
+    let v2 = DVec3::new(0.0, 0.0, e);
     let cross = v1.cross(v2);
     let denom = cross.length_squared();
     if denom.abs() <= 2e-13 {
@@ -221,13 +253,39 @@ fn tangent_angles_differ(pt: DVec3, r: DVec3, w: DVec3) -> bool {
     let dn = DVec3::Z;
     let pr = (r - pt).normalize_or_zero();
     let rw = (w - r).normalize_or_zero();
-    let (a, b) = (pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0));
-    // NaN cosines are not "far apart": they go to the angle test, as before.
-    let far_apart = (a - b).abs() > TANGENCY_THRESHOLD + 1e-9;
-    far_apart || {
-        let within = (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD;
-        !within
+    cosines_differ(pr.dot(dn).clamp(-1.0, 1.0), rw.dot(dn).clamp(-1.0, 1.0))
+}
+
+/// Whether |acos a − acos b| > OpenSim's tangency threshold, for cosines `a`, `b` in [−1, 1]
+/// (NaN: true, as OpenSim's `!(|acos a − acos b| <= threshold)` says).
+///
+/// |acos a − acos b| ≥ |a − b| (the slope of acos is at least 1 in magnitude), and by the mean
+/// value theorem acos a − acos b = (b − a) / sqrt(1 − c²) for some c between a and b, so
+/// |a − b| / sqrt(1 − c²) at the smallest and the largest |c| bracket the angle difference. A
+/// bracket clear of the threshold by 1e-9 rad (acos rounds to ~1e-16) decides as the angles
+/// would; the two acos are computed only in between.
+#[inline(always)]
+fn cosines_differ(a: f64, b: f64) -> bool {
+    let (below, above) = (TANGENCY_THRESHOLD - 1e-9, TANGENCY_THRESHOLD + 1e-9);
+    // NaN cosines fail every comparison and go to the angle test.
+    let d = (a - b).abs();
+    if d > above {
+        return true;
     }
+    let c_max = a.abs().max(b.abs());
+    let c_min = if (a < 0.0) != (b < 0.0) {
+        0.0
+    } else {
+        a.abs().min(b.abs())
+    };
+    if d * d < below * below * (1.0 - c_max * c_max) {
+        return false;
+    }
+    if d * d > above * above * (1.0 - c_min * c_min) {
+        return true;
+    }
+    let within = (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD;
+    !within
 }
 
 /// [`adjust_tangent_point`] through the general [`intersect_lines`]: the reference its
@@ -268,39 +326,60 @@ fn refine_tangent_heights(
     let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
     let mut built = plane(r1, r2);
     let mut sp = Spiral::new(r1, r2, radius, long_wrap);
-    // The plane parts of the two sampled points, kept with t = 1/n while the plane and the
-    // sample count n stay the same (they are then the same function of the same inputs).
-    let mut turned: Option<(usize, f64, DVec3, DVec3)> = None;
+    // The plane parts of the two sampled points and t = 1/n, kept while the plane and the
+    // sample count n stay the same (they are then the same function of the same inputs), with
+    // the squared axial rises for which n is certainly the same: the loop then neither waits
+    // for the helix length (two square roots and a division) nor recomputes them.
+    let mut kept: Option<KeptSamples> = None;
     for _ in 0..MAX_TANGENCY_ITERATIONS {
         if plane(r1, r2) == built {
             sp = sp.at_heights(r1.z, r2.z);
         } else {
             built = plane(r1, r2);
             sp = Spiral::new(r1, r2, radius, long_wrap);
-            turned = None;
+            kept = None;
         }
-        let n = match sp.sample_count_away_from_steps() {
-            Some(n) => n,
-            None => {
-                let length = sp.length();
-                if !length.is_finite() {
+        let rise_sq = sp.axial.z * sp.axial.z;
+        let samples = match kept {
+            Some(k) if k.rise_sq_lo <= rise_sq && rise_sq <= k.rise_sq_hi => k,
+            _ => {
+                let n = match sp.sample_count_away_from_steps() {
+                    Some(n) => n,
+                    None => {
+                        let length = sp.length();
+                        if !length.is_finite() {
+                            break;
+                        }
+                        (length / 0.002) as usize
+                    }
+                };
+                if n < 2 {
                     break;
                 }
-                (length / 0.002) as usize
+                let (rise_sq_lo, rise_sq_hi) = sp.rises_keeping_sample_count(n);
+                let k = match kept {
+                    Some(k) if k.n == n => KeptSamples {
+                        rise_sq_lo,
+                        rise_sq_hi,
+                        ..k
+                    },
+                    _ => {
+                        let t = 1.0 / n as f64;
+                        KeptSamples {
+                            n,
+                            t,
+                            u1: sp.turned(t),
+                            u2: sp.turned(1.0 - t),
+                            rise_sq_lo,
+                            rise_sq_hi,
+                        }
+                    }
+                };
+                kept = Some(k);
+                k
             }
         };
-        if n < 2 {
-            break;
-        }
-        let (t, u1, u2) = match turned {
-            Some((kept_n, t, u1, u2)) if kept_n == n => (t, u1, u2),
-            _ => {
-                let t = 1.0 / n as f64;
-                let (u1, u2) = (sp.turned(t), sp.turned(1.0 - t));
-                turned = Some((n, t, u1, u2));
-                (t, u1, u2)
-            }
-        };
+        let KeptSamples { t, u1, u2, .. } = samples;
         let z1 = r1.z;
         let adjusted1 = adjust_tangent_point(p1, &mut r1, sp.point_from(u1, t));
         let w2 = sp.point_from(u2, 1.0 - t) + DVec3::new(0.0, 0.0, r1.z - z1);

@@ -702,6 +702,38 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    /// Every rise inside the bounds the refinement keeps for a sample count gives that count
+    /// by OpenSim's formula, the bounds themselves included.
+    #[test]
+    fn kept_rises_keep_the_sample_count(
+        radius in 1e-3..0.2f64, theta in 0.0..6.3f64, rise in -0.3..0.3f64,
+        share in 0.0..1.0f64, edge in 0usize..3,
+    ) {
+        let sp = Spiral::new(
+            DVec3::new(radius, 0.0, 0.0),
+            DVec3::new(radius * theta.cos(), radius * theta.sin(), rise),
+            radius,
+            false,
+        );
+        let n = (sp.length() / 0.002) as usize;
+        let (lo, hi) = sp.rises_keeping_sample_count(n);
+        prop_assert!(lo < hi);
+        let rise_sq = match edge {
+            0 => lo.max(0.0),
+            1 => hi,
+            _ => lo.max(0.0) + share * (hi - lo.max(0.0)),
+        };
+        let moved = sp.at_heights(0.0, rise_sq.sqrt());
+        let moved_sq = moved.axial.z * moved.axial.z;
+        if lo <= moved_sq && moved_sq <= hi {
+            prop_assert_eq!((moved.length() / 0.002) as usize, n, "rise² {} in [{}, {}]", moved_sq, lo, hi);
+        }
+    }
+}
+
 /// The quick sample count declines on a whole step and answers off it.
 #[test]
 fn sample_count_declines_on_a_whole_step() {
@@ -719,4 +751,37 @@ fn sample_count_declines_on_a_whole_step() {
         None,
         "length 4 mm: on the step n = 2"
     );
+}
+
+/// A cosine for the tangency decision tests: mostly ordinary, sometimes ±1, 0 or NaN.
+fn arb_cosine() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        12 => -1.0..=1.0f64,
+        1 => Just(1.0),
+        1 => Just(-1.0),
+        1 => Just(0.0),
+        1 => Just(f64::NAN),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(50_000))]
+
+    /// The bracketed decision is the angles' own, OpenSim's
+    /// `!(|acos a − acos b| <= threshold)`: near the threshold (within a few ulps of it in
+    /// angle) and away from it, at ±1, 0 and NaN.
+    #[test]
+    fn tangency_decision_matches_the_angles(
+        a in arb_cosine(), scale in 0usize..4, delta in -1.0..1.0f64, other in arb_cosine(),
+    ) {
+        let b = match scale {
+            0 => other,
+            1 => (a.acos() + TANGENCY_THRESHOLD * (1.0 + 1e-12 * delta)).cos(),
+            2 => (a + 2.0 * TANGENCY_THRESHOLD * delta).clamp(-1.0, 1.0),
+            _ => (a + 1e-9 * delta).clamp(-1.0, 1.0),
+        };
+        let within = (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD;
+        let angles = !within;
+        prop_assert_eq!(cosines_differ(a, b), angles, "a {} b {}", a, b);
+    }
 }
