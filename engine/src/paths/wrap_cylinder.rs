@@ -4,6 +4,8 @@
 //!
 //! All points are in the wrap frame; lengths in metres.
 
+use std::cmp::Ordering;
+
 use glam::{DQuat, DVec2, DVec3};
 
 use super::wrap::{
@@ -51,6 +53,54 @@ fn intersect_lines(p1: DVec3, p2: DVec3, p3: DVec3, p4: DVec3) -> Option<(DVec3,
     Some((p1 + s * v1, s / mag1, p3 + t * v2))
 }
 
+/// [`intersect_lines`] for a second line parallel to the z axis: `p3` and `p4` with the same
+/// finite x and y bits. Then p4 − p3 is exactly (+0, +0, Δz), so the second unit direction is
+/// exactly (+0, +0, Δz/|Δz|), and its two zero divisions (and, where the root is |Δz|, the
+/// third) need not run. Every other operation is the general function's, in its order, so the
+/// bits are the same (`vertical_intersection_matches_the_general_function`). Other inputs
+/// take the general function.
+#[inline(always)]
+fn intersect_lines_vertical(
+    p1: DVec3,
+    p2: DVec3,
+    p3: DVec3,
+    p4: DVec3,
+) -> Option<(DVec3, f64, DVec3)> {
+    let dz = p4.z - p3.z;
+    let mag2 = (dz * dz).sqrt();
+    let vertical = p3.x.to_bits() == p4.x.to_bits()
+        && p3.y.to_bits() == p4.y.to_bits()
+        && p3.x.is_finite()
+        && p3.y.is_finite()
+        && mag2.is_finite()
+        && mag2 != 0.0;
+    if !vertical {
+        return intersect_lines(p1, p2, p3, p4);
+    }
+    let v1 = p2 - p1;
+    let mag1 = v1.length();
+    if mag1 == 0.0 {
+        return None;
+    }
+    let v1 = v1 / mag1;
+    // dz / |dz| is exactly ±1.
+    let e = if mag2 == dz.abs() {
+        1.0f64.copysign(dz)
+    } else {
+        dz / mag2
+    };
+    let v2 = DVec3::new(0.0, 0.0, e);
+    let cross = v1.cross(v2);
+    let denom = cross.length_squared();
+    if denom.abs() <= 2e-13 {
+        return None;
+    }
+    let d = p3 - p1;
+    let t = d.dot(v1.cross(cross)) / denom;
+    let s = d.dot(v2.cross(cross)) / denom;
+    Some((p1 + s * v1, s / mag1, p3 + t * v2))
+}
+
 /// OpenSim `WrapMath::GetClosestPointOnLineToPoint` (`line` need not be unit); `None` when
 /// `line` is zero (OpenSim then yields a point that never passes the callers' tests).
 fn closest_point_on_line(pt: DVec3, line_pt: DVec3, line: DVec3) -> Option<DVec3> {
@@ -74,9 +124,29 @@ fn intersect_line_seg_plane(pt1: DVec3, pt2: DVec3, n: DVec3, d: f64) -> Option<
 
 /// Unit angle in [0, π] between two vectors (acos of the clamped normalised dot).
 fn angle_between(a: DVec3, b: DVec3) -> f64 {
-    (a.dot(b) / (a.length() * b.length()))
-        .clamp(-1.0, 1.0)
-        .acos()
+    angle_cosine(a, b).acos()
+}
+
+/// The clamped normalised dot product of two vectors, whose acos is [`angle_between`].
+#[inline(always)]
+fn angle_cosine(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b) / (a.length() * b.length())).clamp(-1.0, 1.0)
+}
+
+/// `angle_between(x.0, x.1).partial_cmp(&angle_between(y.0, y.1))`, from the cosines where
+/// they are more than 1e-12 apart: acos is decreasing with slope at least 1 in magnitude, so
+/// the angles are then at least 1e-12 apart, far beyond acos's rounding (~1e-16), and ordered
+/// opposite to the cosines. The two acos run only for closer (or NaN) cosines.
+#[inline(always)]
+fn angle_order(x: (DVec3, DVec3), y: (DVec3, DVec3)) -> Option<Ordering> {
+    let (cx, cy) = (angle_cosine(x.0, x.1), angle_cosine(y.0, y.1));
+    if cx > cy + 1e-12 {
+        Some(Ordering::Less)
+    } else if cy > cx + 1e-12 {
+        Some(Ordering::Greater)
+    } else {
+        cx.acos().partial_cmp(&cy.acos())
+    }
 }
 
 /// The spiral of OpenSim's `_make_spiral_path` between r1 and r2.
@@ -203,46 +273,18 @@ struct KeptSamples {
 /// The angles are only computed when a bracket of their difference from the cosines cannot
 /// decide ([`cosines_differ`]).
 ///
-/// The intersection is [`intersect_lines`] with its second line's direction written out: for a
-/// finite r, (r.x − r.x, r.y − r.y) is exactly (+0, +0), so the line's unit direction is exactly
-/// (+0, +0, Δz/|Δz|) and its two zero divisions need not run. Every other operation is the
-/// general function's, in its order, so the bits are the same
-/// (`adjusting_matches_the_general_intersection`); a non-finite r takes the general function.
+/// The intersection is [`intersect_lines_vertical`] (the line through r is parallel to the
+/// axis), with the bits of [`intersect_lines`] (`adjusting_matches_the_general_intersection`).
 #[inline(always)]
 fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
     if !tangent_angles_differ(pt, *r, w) {
         return false;
     }
     let p_a = DVec3::new(r.x, r.y, pt.z);
-    let v1 = w - pt;
-    let mag1 = v1.length();
-    let dz = w.z - pt.z;
-    let mag2 = (dz * dz).sqrt();
-    if !(r.is_finite() && mag1 != 0.0 && mag2 != 0.0 && mag2.is_finite()) {
-        // The general function decides these (a zero line, a non-finite point or height).
-        let w_a = DVec3::new(r.x, r.y, w.z);
-        if let Some((_, _, int)) = intersect_lines(pt, w, p_a, w_a) {
-            *r += 1.5 * (int - *r);
-        }
-        return true;
+    let w_a = DVec3::new(r.x, r.y, w.z);
+    if let Some((_, _, int)) = intersect_lines_vertical(pt, w, p_a, w_a) {
+        *r += 1.5 * (int - *r);
     }
-    let v1 = v1 / mag1;
-    // dz / |dz| is exactly ±1: the division only runs where the root is not |dz| exactly.
-    let e = if mag2 == dz.abs() {
-        1.0f64.copysign(dz)
-    } else {
-        dz / mag2
-    };
-    let v2 = DVec3::new(0.0, 0.0, e);
-    let cross = v1.cross(v2);
-    let denom = cross.length_squared();
-    if denom.abs() <= 2e-13 {
-        return true;
-    }
-    let d = p_a - pt;
-    let t = d.dot(v1.cross(cross)) / denom;
-    let int = p_a + t * v2;
-    *r += 1.5 * (int - *r);
     true
 }
 
@@ -312,7 +354,7 @@ fn adjust_tangent_point_general(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
 /// positions are kept (r moves along the axis only).
 ///
 /// Inputs: end points and preliminary tangent points (wrap frame, m), radius (m), long-wrap
-/// flag. Output: the refined (r1, r2).
+/// flag. Output: the refined (r1, r2) and the spiral between them.
 fn refine_tangent_heights(
     p1: DVec3,
     p2: DVec3,
@@ -320,7 +362,7 @@ fn refine_tangent_heights(
     mut r2: DVec3,
     radius: f64,
     long_wrap: bool,
-) -> (DVec3, DVec3) {
+) -> (DVec3, DVec3, Spiral) {
     // The adjustments move r1 and r2 along the axis only (their x and y keep their bits), so
     // the spiral's plane geometry (two normalisations, an acos) is rebuilt only if they change.
     let plane = |r1: DVec3, r2: DVec3| [r1.x, r1.y, r2.x, r2.y].map(f64::to_bits);
@@ -388,7 +430,14 @@ fn refine_tangent_heights(
             break;
         }
     }
-    (r1, r2)
+    // The spiral through the refined points: the loop's own where the plane is the same
+    // (bit for bit `Spiral::new` there, for finite heights).
+    let spiral = if plane(r1, r2) == built && r1.z.is_finite() && r2.z.is_finite() {
+        sp.at_heights(r1.z, r2.z)
+    } else {
+        Spiral::new(r1, r2, radius, long_wrap)
+    };
+    (r1, r2, spiral)
 }
 
 /// Helix display points from a spiral, ≥ 8 points, ends included.
@@ -468,7 +517,7 @@ fn cylinder_opensim(
 
     let cyl_start = DVec3::new(0.0, 0.0, -0.5 * cyl.length);
     let cyl_end = DVec3::new(0.0, 0.0, 0.5 * cyl.length);
-    let inter = intersect_lines(p1, p2, cyl_start, cyl_end);
+    let inter = intersect_lines_vertical(p1, p2, cyl_start, cyl_end);
     let near12 = inter.map(|(n, _, _)| n).unwrap_or(p1);
     let pierces = match inter {
         Some((n12, t12, n00)) => n12.distance_squared(n00) < r_sq && t12 > 0.0 && t12 < 1.0,
@@ -516,32 +565,38 @@ fn cylinder_opensim(
         let r1bm = r1b - p11;
         let r2am = r2a - p22;
         let r2bm = r2b - p22;
-        let alpha = angle_between(r1am, r2bm);
-        let beta = angle_between(r1bm, r2am);
+        // alpha = ∠(r1am, r2bm) against beta = ∠(r1bm, r2am); OpenSim compares the angles.
+        let order = angle_order((r1am, r2bm), (r1bm, r2am));
+        let alpha_le_beta = matches!(order, Some(Ordering::Less | Ordering::Equal));
+        let alpha_gt_beta = order == Some(Ordering::Greater);
         let on = |v: DVec3| dsign(v[wrap_axis]) == ws;
         let (a_on, b_on) = (on(r1a), on(r1b));
         if a_on && b_on {
             if on(r2a) {
                 (r1, r2) = (r1b, r2a);
-                far_side_wrap = alpha <= beta;
+                far_side_wrap = alpha_le_beta;
             } else {
                 (r1, r2) = (r1a, r2b);
-                far_side_wrap = alpha > beta;
+                far_side_wrap = alpha_gt_beta;
             }
         } else if a_on {
             (r1, r2) = (r1a, r2b);
-            far_side_wrap = alpha > beta;
+            far_side_wrap = alpha_gt_beta;
         } else if b_on || on(r2a) {
             // OpenSim's cases "only r1b on the active side" and "neither r1 candidate, r2a
             // on the active side" (identical bodies).
             (r1, r2) = (r1b, r2a);
-            far_side_wrap = alpha <= beta;
+            far_side_wrap = alpha_le_beta;
         } else if on(r2b) {
             (r1, r2) = (r1a, r2b);
-            far_side_wrap = alpha > beta;
+            far_side_wrap = alpha_gt_beta;
         } else {
             // None of the four candidates is on the active side.
-            (r1, r2) = if alpha > beta { (r1a, r2b) } else { (r1b, r2a) };
+            (r1, r2) = if alpha_gt_beta {
+                (r1a, r2b)
+            } else {
+                (r1b, r2a)
+            };
             far_side_wrap = true;
         }
         let sum_musc = (r1 - p1) + (r2 - p2);
@@ -615,10 +670,13 @@ fn cylinder_opensim(
     }
 
     // _make_spiral_path with the optional tangency refinement.
-    if refine_tangency {
-        (r1, r2) = refine_tangent_heights(p1, p2, r1, r2, radius, long_wrap);
-    }
-    let spiral = Spiral::new(r1, r2, radius, long_wrap);
+    let spiral = if refine_tangency {
+        let spiral;
+        (r1, r2, spiral) = refine_tangent_heights(p1, p2, r1, r2, radius, long_wrap);
+        spiral
+    } else {
+        Spiral::new(r1, r2, radius, long_wrap)
+    };
     let wrap_length = spiral.length();
     if !wrap_length.is_finite() || !all_finite(&[r1, r2]) {
         return no_wrap();

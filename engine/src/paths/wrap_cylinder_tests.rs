@@ -785,3 +785,49 @@ proptest! {
         prop_assert_eq!(cosines_differ(a, b), angles, "a {} b {}", a, b);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    /// The vertical intersection gives every output of the general `intersect_lines` bit for
+    /// bit: axis-parallel second lines (the cylinder axis, the line through a tangent point),
+    /// signed zeros, NaN, infinity, zero and parallel lines, and lines that are not vertical.
+    #[test]
+    fn vertical_intersection_matches_the_general_function(
+        p1 in arb_any_point(), p2 in arb_any_point(), p3 in arb_any_point(), z4 in arb_coordinate(),
+        kind in 0usize..5, other in arb_any_point(),
+    ) {
+        let (p2, p4) = match kind {
+            0 => (p2, DVec3::new(p3.x, p3.y, z4)),
+            // Segment parallel to the axis.
+            1 => (DVec3::new(p1.x, p1.y, p2.z), DVec3::new(p3.x, p3.y, z4)),
+            // The cylinder axis.
+            2 => (p2, DVec3::new(0.0, 0.0, z4)),
+            // Not vertical: the general function decides.
+            3 => (p2, other),
+            _ => (p1, DVec3::new(p3.x, p3.y, z4)),
+        };
+        let p3 = if kind == 2 { DVec3::new(0.0, 0.0, -z4) } else { p3 };
+        let bits = |r: Option<(DVec3, f64, DVec3)>| {
+            r.map(|(a, t, b)| (point_bits(a), point_bits(DVec3::splat(t))[0], point_bits(b)))
+        };
+        prop_assert_eq!(
+            bits(intersect_lines_vertical(p1, p2, p3, p4)),
+            bits(intersect_lines(p1, p2, p3, p4)),
+            "p1 {} p2 {} p3 {} p4 {}", p1, p2, p3, p4
+        );
+    }
+
+    /// The angle order from the cosines is the angles' own partial order.
+    #[test]
+    fn angle_order_matches_the_angles(
+        a in arb_any_point(), b in arb_any_point(), c in arb_any_point(), turn in -1e-9..1e-9f64,
+        near in proptest::bool::ANY,
+    ) {
+        // Near: the second pair's angle within ~1e-9 rad of the first's.
+        let d = if near { DQuat::from_rotation_z(turn) * b } else { c };
+        let (x, y) = ((a, b), (a, d));
+        let expected = angle_between(x.0, x.1).partial_cmp(&angle_between(y.0, y.1));
+        prop_assert_eq!(angle_order(x, y), expected, "a {} b {} d {}", a, b, d);
+    }
+}
