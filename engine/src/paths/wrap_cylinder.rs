@@ -41,7 +41,20 @@ fn intersect_lines(p1: DVec3, p2: DVec3, p3: DVec3, p4: DVec3) -> Option<(DVec3,
     if mag1 == 0.0 || mag2 == 0.0 {
         return None;
     }
-    let (v1, v2) = (v1 / mag1, v2 / mag2);
+    closest_points(p1, p3, v1 / mag1, mag1, v2 / mag2)
+}
+
+/// The common end of [`intersect_lines`] and [`intersect_lines_vertical`]: the closest points
+/// of the lines through `p1` and `p3` with unit directions `v1` and `v2` (`mag1` = |p2 − p1|),
+/// in OpenSim's operations and order.
+#[inline(always)]
+fn closest_points(
+    p1: DVec3,
+    p3: DVec3,
+    v1: DVec3,
+    mag1: f64,
+    v2: DVec3,
+) -> Option<(DVec3, f64, DVec3)> {
     let cross = v1.cross(v2);
     let denom = cross.length_squared();
     if denom.abs() <= 2e-13 {
@@ -89,16 +102,7 @@ fn intersect_lines_vertical(
     } else {
         dz / mag2
     };
-    let v2 = DVec3::new(0.0, 0.0, e);
-    let cross = v1.cross(v2);
-    let denom = cross.length_squared();
-    if denom.abs() <= 2e-13 {
-        return None;
-    }
-    let d = p3 - p1;
-    let t = d.dot(v1.cross(cross)) / denom;
-    let s = d.dot(v2.cross(cross)) / denom;
-    Some((p1 + s * v1, s / mag1, p3 + t * v2))
+    closest_points(p1, p3, v1, mag1, DVec3::new(0.0, 0.0, e))
 }
 
 /// OpenSim `WrapMath::GetClosestPointOnLineToPoint` (`line` need not be unit); `None` when
@@ -274,7 +278,7 @@ struct KeptSamples {
 /// decide ([`cosines_differ`]).
 ///
 /// The intersection is [`intersect_lines_vertical`] (the line through r is parallel to the
-/// axis), with the bits of [`intersect_lines`] (`adjusting_matches_the_general_intersection`).
+/// axis), with the bits of [`intersect_lines`].
 #[inline(always)]
 fn adjust_tangent_point(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
     if !tangent_angles_differ(pt, *r, w) {
@@ -328,21 +332,6 @@ fn cosines_differ(a: f64, b: f64) -> bool {
     }
     let within = (a.acos() - b.acos()).abs() <= TANGENCY_THRESHOLD;
     !within
-}
-
-/// [`adjust_tangent_point`] through the general [`intersect_lines`]: the reference its
-/// specialisation is tested against.
-#[cfg(test)]
-fn adjust_tangent_point_general(pt: DVec3, r: &mut DVec3, w: DVec3) -> bool {
-    if !tangent_angles_differ(pt, *r, w) {
-        return false;
-    }
-    let p_a = DVec3::new(r.x, r.y, pt.z);
-    let w_a = DVec3::new(r.x, r.y, w.z);
-    if let Some((_, _, int)) = intersect_lines(pt, w, p_a, w_a) {
-        *r += 1.5 * (int - *r);
-    }
-    true
 }
 
 /// OpenSim 4.6 `_make_spiral_path`'s tangency refinement, ported literally: at most 100

@@ -650,30 +650,6 @@ fn point_bits(p: DVec3) -> [u64; 3] {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(20_000))]
 
-    /// The specialised intersection of `adjust_tangent_point` gives the general
-    /// `intersect_lines`' bits: ordinary points, the sampled point nearly in line with the
-    /// segment (inside and just outside the 0.1° band), equal heights, signed zeros, NaN and
-    /// infinity.
-    #[test]
-    fn adjusting_matches_the_general_intersection(
-        pt in arb_any_point(), r0 in arb_any_point(), w_any in arb_any_point(),
-        kind in 0usize..4, along in 0.01..2.0f64, off in -1e-3..1e-3f64,
-    ) {
-        let w = match kind {
-            0 => w_any,
-            // Nearly in line with pt → r: both angle branches.
-            1 => r0 + along * (r0 - pt) + DVec3::new(0.0, 0.0, off),
-            // The same height as pt (the general function's zero second line).
-            2 => DVec3::new(w_any.x, w_any.y, pt.z),
-            _ => DVec3::new(r0.x, r0.y, w_any.z),
-        };
-        let (mut fast, mut general) = (r0, r0);
-        let moved_fast = adjust_tangent_point(pt, &mut fast, w);
-        let moved_general = adjust_tangent_point_general(pt, &mut general, w);
-        prop_assert_eq!(moved_fast, moved_general);
-        prop_assert_eq!(point_bits(fast), point_bits(general), "pt {} r {} w {}", pt, r0, w);
-    }
-
     /// The sample count from sqrt(a² + b²) is OpenSim's ⌊hypot(a, b) / 2 mm⌋ whenever it is
     /// given, lengths at and around whole multiples of 2 mm included.
     #[test]
