@@ -571,6 +571,24 @@ mod tests {
     use crate::kinematics::joint::JointType;
     use glam::DVec3;
 
+    /// A pin joint on coordinate `k` from body `parent` to `child`, at the given parent and child
+    /// offsets (m).
+    fn pin_joint(
+        parent: usize,
+        child: usize,
+        k: usize,
+        parent_at: DVec3,
+        child_at: DVec3,
+    ) -> TreeJoint {
+        TreeJoint {
+            parent,
+            child,
+            parent_offset: DAffine3::from_translation(parent_at),
+            child_offset: DAffine3::from_translation(child_at),
+            transform: JointType::Pin.transform(&[k]).unwrap(),
+        }
+    }
+
     /// Two links of lengths 0.4 and 0.3 hanging along −y from pins at the origin and at the end of
     /// link 1: global pose against closed form.
     fn two_link() -> KinematicTree {
@@ -655,13 +673,8 @@ mod tests {
     /// hip 4) and a coupler that drives coordinate 3 (the knee) from coordinate 0 in one case.
     #[test]
     fn relative_dependence_stops_at_the_common_ancestor() {
-        let pin = |parent, child, k| TreeJoint {
-            parent,
-            child,
-            parent_offset: DAffine3::from_translation(DVec3::new(0.0, -0.4, 0.0)),
-            child_offset: DAffine3::IDENTITY,
-            transform: JointType::Pin.transform(&[k]).unwrap(),
-        };
+        let pin =
+            |parent, child, k| pin_joint(parent, child, k, DVec3::new(0.0, -0.4, 0.0), DVec3::ZERO);
         // ground 0 → 1 (q0) → pelvis 2 (q1) → femur 3 (q2) → tibia 4 (q3); pelvis → femur' 5 (q4).
         let joints = vec![
             pin(0, 1, 0),
@@ -709,12 +722,14 @@ mod tests {
 
     #[test]
     fn wanted_partial_columns_have_the_bits_of_all_columns() {
-        let pin = |parent, child, k| TreeJoint {
-            parent,
-            child,
-            parent_offset: DAffine3::from_translation(DVec3::new(0.0, -0.4, 0.1)),
-            child_offset: DAffine3::from_translation(DVec3::new(0.02, 0.0, 0.0)),
-            transform: JointType::Pin.transform(&[k]).unwrap(),
+        let pin = |parent, child, k| {
+            pin_joint(
+                parent,
+                child,
+                k,
+                DVec3::new(0.0, -0.4, 0.1),
+                DVec3::new(0.02, 0.0, 0.0),
+            )
         };
         let joints = vec![pin(0, 1, 0), pin(1, 2, 1), pin(2, 3, 2), pin(3, 4, 3)];
         let coupler = CoordinateCoupler {
