@@ -170,7 +170,7 @@ pub fn record_replays(
                 };
                 buffer
                     .row(&["plots", "replay", root[1], root[2], c.name.as_str()], &at)
-                    .push(Scalars::descriptor_scalars(), [Scalar::from(shown)]);
+                    .push_flat(Scalars::descriptor_scalars(), [Scalar::from(shown)]);
             }
             buffer.flush_due(problems);
             samples += 1;

@@ -6,10 +6,13 @@
 //! on pin joints, each with a 1,000-triangle bone mesh; 34 muscles of 5 path points plus a
 //! 16-point wrap arc, placed on the bodies and moved to ground each tick by a bench system in the
 //! `MusclePaths` set (the "tick without recording" includes it). Every tick varies the
-//! coordinates, so every pose changes. The recorded muscle data goes through the plugin's own
-//! `record::record_muscle`, the function the muscle record system calls.
+//! coordinates, so every pose changes. The muscles are entities with the engine's muscle
+//! components, so the plugin's one record system records bodies, COMs and muscles, as in a study.
 //!
-//! The fraction (recording − plain) / plain is printed at the end.
+//! The fraction (recording − plain) / plain is printed at the end, from 9 interleaved pairs of
+//! fresh runs (plain, recording, plain, …): the fraction of the two medians, and the range of
+//! the 9 pairs' own fractions. Interleaving puts both kinds of run in the same state of the
+//! machine, whose speed drifts by tens of per cent on this VM.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -52,23 +55,33 @@ fn bench(c: &mut Criterion) {
         b.iter_custom(|n| (0..n).map(|_| run(&mesh, Some(file.clone()))).sum())
     });
     group.finish();
-    // The reported fraction, from 5 fresh runs of each (median).
-    let median = |sink: Option<PathBuf>| {
-        let mut t: Vec<Duration> = (0..5).map(|_| run(&mesh, sink.clone())).collect();
-        t.sort();
-        t[2]
-    };
-    let plain = median(None);
-    let rec = median(Some(file.clone()));
+    // The reported fraction, from interleaved pairs of fresh runs.
+    const PAIRS: usize = 9;
+    let (mut plain, mut rec): (Vec<Duration>, Vec<Duration>) = (0..PAIRS)
+        .map(|_| (run(&mesh, None), run(&mesh, Some(file.clone()))))
+        .unzip();
+    let mut pair_fractions: Vec<f64> = plain
+        .iter()
+        .zip(&rec)
+        .map(|(p, r)| (r.as_secs_f64() - p.as_secs_f64()) / p.as_secs_f64())
+        .collect();
+    pair_fractions.sort_by(f64::total_cmp);
+    plain.sort();
+    rec.sort();
+    let (plain, rec) = (plain[PAIRS / 2], rec[PAIRS / 2]);
     let size = std::fs::metadata(&file).map(|m| m.len()).unwrap_or(0);
     println!(
         "1000 ticks, 34 muscles: no recording {:.1} ms ({:.1} µs/tick); recording {:.1} ms \
-         ({:.1} µs/tick); recording costs {:.2}× the tick time; file {:.1} MB",
+         ({:.1} µs/tick); recording costs {:.2}× the tick time (medians of {PAIRS} interleaved \
+         pairs; the pairs' own fractions {:.2}–{:.2}×, median {:.2}×); file {:.1} MB",
         plain.as_secs_f64() * 1e3,
         plain.as_secs_f64() * 1e6 / TICKS as f64,
         rec.as_secs_f64() * 1e3,
         rec.as_secs_f64() * 1e6 / TICKS as f64,
         (rec.as_secs_f64() - plain.as_secs_f64()) / plain.as_secs_f64(),
+        pair_fractions[0],
+        pair_fractions[PAIRS - 1],
+        pair_fractions[PAIRS / 2],
         size as f64 / 1e6
     );
     let _ = std::fs::remove_dir_all(file.parent().expect("has a parent"));

@@ -34,6 +34,7 @@ use re_sdk_types::components::{LineStrip3D, Text};
 use re_sdk_types::datatypes::Vec3D;
 
 use crate::RecordTimelines;
+use crate::flat::{Flat, Native, flat_array};
 use crate::timelines::TICK_TIMELINE;
 
 /// The most bytes of component values (all entities together) held before the buffer flushes.
@@ -86,12 +87,21 @@ struct Column<C> {
     lengths: Vec<usize>,
 }
 
+/// A column of a [`Flat`] component: the numbers of every row's values in one vector (`C::WIDTH`
+/// per value) and each row's count of values.
+struct FlatColumn<C: Flat> {
+    descriptor: ComponentDescriptor,
+    numbers: Vec<Native<C>>,
+    lengths: Vec<usize>,
+}
+
 /// A `LineStrip3D` column kept flat: the points of every strip in one vector and each strip's
 /// point count, so that a row does not allocate per strip. Serialised as the list array that
 /// `LineStrip3D::to_arrow` makes of the same strips.
 struct StripColumn {
     descriptor: ComponentDescriptor,
-    points: Vec<Vec3D>,
+    /// x, y, z of every point.
+    points: Vec<f32>,
     strips: Vec<usize>,
     lengths: Vec<usize>,
 }
@@ -133,6 +143,32 @@ impl<C: Loggable + Clone + Send + Sync + 'static> AnyColumn for Column<C> {
     }
 }
 
+impl<C: Flat> AnyColumn for FlatColumn<C> {
+    fn descriptor(&self) -> &ComponentDescriptor {
+        &self.descriptor
+    }
+
+    fn as_any(&mut self) -> &mut dyn Any {
+        self
+    }
+
+    fn split_last(&mut self) -> Box<dyn AnyColumn> {
+        let n = self.lengths.pop().unwrap_or(0);
+        let numbers = self.numbers.split_off(self.numbers.len() - n * C::WIDTH);
+        Box::new(FlatColumn::<C> {
+            descriptor: self.descriptor.clone(),
+            numbers,
+            lengths: vec![n],
+        })
+    }
+
+    fn finish(&mut self) -> SerializationResult<SerializedComponentColumn> {
+        let array = flat_array::<C>(std::mem::take(&mut self.numbers))?;
+        SerializedComponentBatch::new(array, self.descriptor.clone())
+            .partitioned(self.lengths.drain(..))
+    }
+}
+
 impl AnyColumn for StripColumn {
     fn descriptor(&self) -> &ComponentDescriptor {
         &self.descriptor
@@ -147,7 +183,7 @@ impl AnyColumn for StripColumn {
         let strips = self.strips.split_off(self.strips.len() - n);
         let points = self
             .points
-            .split_off(self.points.len() - strips.iter().sum::<usize>());
+            .split_off(self.points.len() - 3 * strips.iter().sum::<usize>());
         Box::new(StripColumn {
             descriptor: self.descriptor.clone(),
             points,
@@ -157,8 +193,7 @@ impl AnyColumn for StripColumn {
     }
 
     fn finish(&mut self) -> SerializationResult<SerializedComponentColumn> {
-        let points = Vec3D::to_arrow(self.points.iter().map(Cow::Borrowed))?;
-        self.points.clear();
+        let points = flat_array::<Vec3D>(std::mem::take(&mut self.points))?;
         let offsets = OffsetBuffer::from_lengths(self.strips.drain(..));
         let DataType::List(field) = LineStrip3D::arrow_datatype() else {
             return Err(ArrowError::SchemaError("LineStrip3D is not a list".into()).into());
@@ -447,13 +482,37 @@ impl Row<'_> {
         let (before, points_before) = (column.strips.len(), column.points.len());
         for strip in strips {
             let start = column.points.len();
-            column.points.extend(strip.into_iter().map(Vec3D::from));
-            column.strips.push(column.points.len() - start);
+            for p in strip {
+                column.points.extend_from_slice(&p);
+            }
+            column.strips.push((column.points.len() - start) / 3);
         }
         let n = column.strips.len() - before;
         column.lengths.push(n);
         *self.bytes += n * std::mem::size_of::<usize>()
-            + (column.points.len() - points_before) * std::mem::size_of::<Vec3D>();
+            + (column.points.len() - points_before) * std::mem::size_of::<f32>();
+        self
+    }
+
+    /// Adds the [`Flat`] component `descriptor` with `values` to the row: the same data as
+    /// [`Row::push`], kept as plain numbers that are sent without re-serialising them.
+    pub fn push_flat<C: Flat>(
+        &mut self,
+        descriptor: ComponentDescriptor,
+        values: impl IntoIterator<Item = C>,
+    ) -> &mut Self {
+        let column = self.column(descriptor, |descriptor| FlatColumn::<C> {
+            descriptor,
+            numbers: Vec::new(),
+            lengths: Vec::new(),
+        });
+        let before = column.numbers.len();
+        for v in values {
+            v.append(&mut column.numbers);
+        }
+        let n = (column.numbers.len() - before) / C::WIDTH;
+        column.lengths.push(n);
+        *self.bytes += n * std::mem::size_of::<C>();
         self
     }
 

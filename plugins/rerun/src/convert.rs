@@ -26,11 +26,11 @@ pub fn transform(pose: &DAffine3) -> Transform3D {
 
 /// Adds the components of [`transform`]`(pose)` to a buffered row.
 pub fn push_transform(row: &mut Row<'_>, pose: &DAffine3) {
-    row.push(
+    row.push_flat(
         Transform3D::descriptor_translation(),
         [Translation3D::from(vec3(pose.translation))],
     )
-    .push(Transform3D::descriptor_mat3x3(), [mat3x3(pose)]);
+    .push_flat(Transform3D::descriptor_mat3x3(), [mat3x3(pose)]);
 }
 
 /// The 3×3 part of a pose, column-major, as f32.

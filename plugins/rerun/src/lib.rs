@@ -34,8 +34,10 @@
 pub mod build;
 pub mod columns;
 pub mod convert;
+pub mod flat;
 pub mod geometry;
 pub mod record;
+pub mod rrd_file;
 pub mod sink;
 pub mod timelines;
 

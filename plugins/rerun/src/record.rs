@@ -194,6 +194,10 @@ fn record_system(
     mut problems: ResMut<RecordProblems>,
     mut statics_done: Local<bool>,
     mut com_labels: Local<Vec<(String, Text)>>,
+    // Runs on the thread that ticks the schedule, which is awake anyway: a system on a pool
+    // thread costs a wake-up of that thread per tick (in the benchmark the recording's extra
+    // cost fell from 1.8–2.0× to 0.9–1.6× the tick; docs/performance.md, "Recording").
+    _on_the_ticking_thread: bevy_ecs::system::NonSendMarker,
 ) {
     let stream = rec.recording.stream();
     if !*statics_done {
@@ -276,7 +280,7 @@ fn record_coms(
     let (coms, whole) = centres_of_mass(segments);
     buffer
         .row(&["world", "com", "segments"], at)
-        .push(
+        .push_flat(
             Points3D::descriptor_positions(),
             coms.iter().map(|c| position(*c)),
         )
@@ -284,21 +288,21 @@ fn record_coms(
             Points3D::descriptor_labels(),
             labels.iter().map(|(_, t)| t.clone()),
         )
-        .push(Points3D::descriptor_radii(), [Radius::new_ui_points(4.0)])
-        .push(
+        .push_flat(Points3D::descriptor_radii(), [Radius::new_ui_points(4.0)])
+        .push_flat(
             Points3D::descriptor_colors(),
             [Color::from([255u8, 200, 0, 255])],
         );
     if let Some(w) = whole {
         buffer
             .row(&["world", "com", "whole_body"], at)
-            .push(Points3D::descriptor_positions(), [position(w)])
+            .push_flat(Points3D::descriptor_positions(), [position(w)])
             .push(
                 Points3D::descriptor_labels(),
                 [Text::from("whole-body COM")],
             )
-            .push(Points3D::descriptor_radii(), [Radius::new_ui_points(7.0)])
-            .push(
+            .push_flat(Points3D::descriptor_radii(), [Radius::new_ui_points(7.0)])
+            .push_flat(
                 Points3D::descriptor_colors(),
                 [Color::from([255u8, 120, 0, 255])],
             );
@@ -336,18 +340,18 @@ pub fn muscle_rows(
         },
     );
     row.push_strips(LineStrips3D::descriptor_strips(), [strip(points)])
-        .push(
+        .push_flat(
             LineStrips3D::descriptor_radii(),
             [Radius::new_ui_points(2.5)],
         )
-        .push(LineStrips3D::descriptor_colors(), [color])
+        .push_flat(LineStrips3D::descriptor_colors(), [color])
         .push(LineStrips3D::descriptor_labels(), [label])
-        .push(
+        .push_flat(
             Points3D::descriptor_positions(),
             points.iter().map(|p| position(*p)),
         )
-        .push(Points3D::descriptor_radii(), [Radius::new_ui_points(3.0)])
-        .push(Points3D::descriptor_colors(), [color]);
+        .push_flat(Points3D::descriptor_radii(), [Radius::new_ui_points(3.0)])
+        .push_flat(Points3D::descriptor_colors(), [color]);
     drop(row);
     if !arcs.is_empty() {
         buffer
@@ -356,11 +360,11 @@ pub fn muscle_rows(
                 LineStrips3D::descriptor_strips(),
                 arcs.iter().map(|a| strip(a)),
             )
-            .push(
+            .push_flat(
                 LineStrips3D::descriptor_radii(),
                 [Radius::new_ui_points(2.5)],
             )
-            .push(LineStrips3D::descriptor_colors(), [color]);
+            .push_flat(LineStrips3D::descriptor_colors(), [color]);
     }
 }
 
@@ -368,7 +372,7 @@ pub fn muscle_rows(
 pub fn scalar_row(buffer: &mut RecordBuffer, at: &Stamp, parts: &[&str], value: f64) {
     buffer
         .row(parts, at)
-        .push(Scalars::descriptor_scalars(), [Scalar::from(value)]);
+        .push_flat(Scalars::descriptor_scalars(), [Scalar::from(value)]);
 }
 
 /// Records one muscle's geometry ([`muscle_rows`]) and its time series at `plots/length/<name>`

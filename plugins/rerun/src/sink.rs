@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 
 use re_sdk::{RecordingStream, RecordingStreamBuilder};
 
+use crate::rrd_file::{RrdFileSink, WriterStatus};
+
 /// The version of the Rerun SDK this crate links; a viewer must have the same version.
 pub const RERUN_VERSION: &str = "0.36.3";
 
@@ -149,11 +151,12 @@ pub enum RecordError {
     },
 }
 
-/// A file sink's temporary and final names.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// A file sink's temporary and final names, and its writer's status.
+#[derive(Debug, Clone)]
 struct PendingFile {
     temporary: PathBuf,
     target: PathBuf,
+    writer: WriterStatus,
 }
 
 /// An open recording: the Rerun stream and, for a file sink, the pending file.
@@ -188,11 +191,19 @@ impl Recording {
         let (stream, pending, description) = match sink {
             RecordingSink::None => return Ok(None),
             RecordingSink::File(path) => {
-                let pending = prepare_file(path)?;
+                let mut pending = prepare_file(path)?;
                 let what = format!("file {}", path.display());
-                let stream = builder()
-                    .save(&pending.temporary)
-                    .map_err(open_err(&what))?;
+                let (sink, status) =
+                    RrdFileSink::create(&pending.temporary).map_err(|message| {
+                        let _ = std::fs::remove_file(&pending.temporary);
+                        RecordError::Flush {
+                            what: what.clone(),
+                            message,
+                        }
+                    })?;
+                pending.writer = status;
+                let stream = builder().buffered().map_err(open_err(&what))?;
+                stream.set_sink(Box::new(sink));
                 (stream, Some(pending), what)
             }
             RecordingSink::Spawn => {
@@ -247,13 +258,16 @@ impl Recording {
         // Dropping the file sink runs its writer to completion (footer included).
         self.stream.disconnect();
         let pending = self.pending.take();
+        let flushed = flushed
+            .map_err(|e| e.to_string())
+            .and_then(|()| pending.as_ref().map_or(Ok(()), |p| p.writer.result()));
         if let Err(e) = flushed {
             if let Some(p) = &pending {
                 let _ = std::fs::remove_file(&p.temporary);
             }
             return Err(RecordError::Flush {
                 what: self.description.clone(),
-                message: e.to_string(),
+                message: e,
             });
         }
         let Some(p) = pending else {
@@ -316,6 +330,7 @@ fn prepare_file(path: &Path) -> Result<PendingFile, RecordError> {
     Ok(PendingFile {
         temporary,
         target: path.to_path_buf(),
+        writer: WriterStatus::default(),
     })
 }
 

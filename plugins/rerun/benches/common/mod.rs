@@ -1,23 +1,24 @@
 //! The synthetic 34-muscle limb shared by the recording benchmark and the `synthetic_limb`
 //! example: a 7-body pin-joint chain (pelvis → femur → tibia → tarsometatarsus → three toe
 //! segments), each with a 1,000-triangle ellipsoidal bone mesh (OBJ in mm), and 34 muscles of 5
-//! path points plus a 16-point wrap arc, moved to ground each tick by a system in the
-//! `MusclePaths` set and recorded through `paleomech_rerun::record::record_muscle`.
+//! path points plus a 16-point wrap arc. The muscles are entities with the engine's
+//! `MusclePathGeometry` and `Activation` components, moved to ground each tick by a system in the
+//! `MusclePaths` set, so the plugin's own record system records them, as it records a study's
+//! muscles (one record system per tick, as in `paleomech run`).
 //! It is a load test, not an animal.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
+use bevy_ecs::name::Name;
 use bevy_ecs::prelude::*;
 use glam::{DMat3, DVec3};
-use paleomech_engine::ecs::{MechanicsSystems, Sim, Tick};
+use paleomech_engine::ecs::{Activation, MechanicsSystems, MusclePathGeometry, Sim};
 use paleomech_engine::kinematics::JointType;
 use paleomech_engine::model::{
     Body, Coordinate, CoordinateKind, Joint, MeshRef, MeshUnits, Model, Offset,
 };
-use paleomech_rerun::{
-    RecordBuffer, RecordProblems, RecordingSink, RerunPlugin, RerunRecording, Stamp,
-};
+use paleomech_rerun::{RecordingSink, RerunPlugin};
 
 /// Body names, root first.
 pub const NAMES: [&str; 7] = ["pelvis", "femur", "tibia", "tmt", "toe1", "toe2", "toe3"];
@@ -25,17 +26,13 @@ pub const NAMES: [&str; 7] = ["pelvis", "femur", "tibia", "tmt", "toe1", "toe2",
 pub const MUSCLES: usize = 34;
 pub const BODIES: usize = 7;
 
-/// A synthetic muscle: points in body frames (body index into the sim's body entities).
+/// A synthetic muscle's points in body frames (body index into the kinematic state's poses);
+/// its ground-frame path goes into the entity's `MusclePathGeometry`.
 #[derive(Component)]
 pub struct SyntheticMuscle {
-    pub name: String,
     pub local: Vec<(usize, DVec3)>,
     pub arc_body: usize,
     pub arc_local: Vec<DVec3>,
-    pub points: Vec<DVec3>,
-    pub arc: Vec<DVec3>,
-    pub length: f64,
-    pub activation: f64,
 }
 
 /// A UV-sphere OBJ of 1,000 triangles (25 × 20 grid), written once to the temp dir.
@@ -147,65 +144,42 @@ pub fn spawn_muscles(sim: &mut Sim) {
                 DVec3::new(0.02 * t.cos(), -0.2, 0.02 * t.sin())
             })
             .collect();
-        sim.world.spawn(SyntheticMuscle {
-            name: format!("muscle{m:02}"),
-            local,
-            arc_body: 1 + first,
-            arc_local,
-            points: vec![],
-            arc: vec![],
-            length: 0.0,
-            activation: m as f64 / MUSCLES as f64,
-        });
+        sim.world.spawn((
+            Name::new(format!("muscle{m:02}")),
+            SyntheticMuscle {
+                local,
+                arc_body: 1 + first,
+                arc_local,
+            },
+            MusclePathGeometry::default(),
+            Activation(m as f64 / MUSCLES as f64),
+        ));
     }
 }
 
 /// Moves the muscles' points to ground (stands in for the muscle-path stage).
 pub fn synthetic_paths(
     state: Res<paleomech_engine::ecs::KinematicState>,
-    mut muscles: Query<&mut SyntheticMuscle>,
+    mut muscles: Query<(&SyntheticMuscle, &mut MusclePathGeometry)>,
 ) {
-    for mut m in &mut muscles {
-        let m = &mut *m;
-        m.points = m
-            .local
-            .iter()
-            .map(|(b, p)| state.poses[*b].transform_point3(*p))
-            .collect();
-        let pose = state.poses[m.arc_body];
-        m.arc = m
-            .arc_local
-            .iter()
-            .map(|p| pose.transform_point3(*p))
-            .collect();
-        m.length = m.points.windows(2).map(|w| (w[1] - w[0]).length()).sum();
-    }
-}
-
-/// Records the synthetic muscles through the plugin's muscle recorder.
-pub fn record_synthetic(
-    rec: Res<RerunRecording>,
-    tick: Res<Tick>,
-    timelines: Res<paleomech_rerun::RecordTimelines>,
-    muscles: Query<&SyntheticMuscle>,
-    mut buffer: ResMut<RecordBuffer>,
-    mut problems: ResMut<RecordProblems>,
-) {
-    paleomech_rerun::record::stamp(rec.recording.stream(), tick.0, &timelines);
-    let at = Stamp::new(tick.0, &timelines);
-    for m in &muscles {
-        paleomech_rerun::record::record_muscle(
-            &mut buffer,
-            &at,
-            &m.name,
-            &m.points,
-            std::slice::from_ref(&m.arc),
-            m.length,
-            Some(m.activation),
-            &mut problems,
+    for (m, mut geometry) in &mut muscles {
+        let geometry = &mut *geometry;
+        geometry.points.clear();
+        geometry.points.extend(
+            m.local
+                .iter()
+                .map(|(b, p)| state.poses[*b].transform_point3(*p)),
         );
+        let pose = state.poses[m.arc_body];
+        geometry.arcs.resize_with(1, Vec::new);
+        geometry.arcs[0].clear();
+        geometry.arcs[0].extend(m.arc_local.iter().map(|p| pose.transform_point3(*p)));
+        geometry.length = geometry
+            .points
+            .windows(2)
+            .map(|w| (w[1] - w[0]).length())
+            .sum();
     }
-    buffer.flush_due(&mut problems);
 }
 
 pub fn build(mesh: &Path, sink: Option<PathBuf>) -> Sim {
@@ -215,8 +189,6 @@ pub fn build(mesh: &Path, sink: Option<PathBuf>) -> Sim {
         .add_systems(synthetic_paths.in_set(MechanicsSystems::MusclePaths));
     if let Some(file) = sink {
         sim.add_plugin(RerunPlugin::new(RecordingSink::File(file)).expect("temp dir writable"));
-        sim.schedule
-            .add_systems(record_synthetic.in_set(MechanicsSystems::Record));
     }
     sim
 }
