@@ -37,6 +37,7 @@ pub mod convert;
 pub mod flat;
 pub mod geometry;
 pub mod record;
+pub mod recorder;
 pub mod rrd_file;
 pub mod sink;
 pub mod timelines;
@@ -49,6 +50,7 @@ use bevy_ecs::prelude::*;
 use paleomech_engine::ecs::{Plugin, Sim};
 
 pub use columns::{RecordBuffer, Stamp};
+pub use recorder::Recorder;
 pub use sink::{RERUN_VERSION, RecordError, Recording, RecordingSink, find_on_path, viewer_url};
 pub use timelines::{
     LOAD_FACTOR_TIMELINE, TICK_TIMELINE, clear_timeline, load_factor_sequence,
@@ -138,8 +140,12 @@ impl Plugin for RerunPlugin {
             .target()
             .is_none()
             .then_some(Duration::from_millis(8));
-        sim.world
-            .insert_resource(RecordBuffer::new(recording.stream().clone(), interval));
+        let buffer = RecordBuffer::new(recording.stream().clone(), interval);
+        sim.world.insert_resource(RecorderResource(Recorder::start(
+            recording.stream().clone(),
+            buffer,
+            self.options,
+        )));
         sim.world.insert_resource(RerunRecording {
             recording,
             options: self.options,
@@ -149,6 +155,10 @@ impl Plugin for RerunPlugin {
         record::add_systems(sim);
     }
 }
+
+/// Resource: the [`Recorder`] that turns each tick's snapshot into rows.
+#[derive(Resource)]
+pub struct RecorderResource(pub Recorder);
 
 /// Resource: the open recording and its display settings.
 #[derive(Resource, Debug)]
@@ -200,8 +210,10 @@ pub fn finish_recording(sim: &mut Sim) -> Result<RecordingSummary, RecordError> 
         .world
         .remove_resource::<RecordProblems>()
         .unwrap_or_default();
-    if let Some(mut buffer) = sim.world.remove_resource::<RecordBuffer>() {
-        buffer.flush(&mut problems);
+    if let Some(recorder) = sim.world.remove_resource::<RecorderResource>() {
+        for p in recorder.0.finish().0 {
+            problems.push(p);
+        }
     }
     let problems = problems.0;
     let Some(rec) = sim.world.remove_resource::<RerunRecording>() else {

@@ -15,13 +15,17 @@ use re_sdk_types::archetypes::{
 };
 use re_sdk_types::components::{Color, MediaType, Position3D, Radius, Scalar, Text};
 
+use std::sync::Arc;
+
+use crate::RecorderResource;
 use crate::columns::{RecordBuffer, Stamp};
-use crate::convert::{finite, finite_pose, push_transform, transform, vec3};
+use crate::convert::{finite, finite_pose, transform, vec3};
 use crate::geometry::{
     ACTIVATION_LEGEND, MetricMesh, SegmentMass, activation_color, body_mesh, centres_of_mass,
     wrap_surface_mesh,
 };
-use crate::timelines::{LOAD_FACTOR_TIMELINE, TICK_TIMELINE, load_factor_sequence};
+use crate::recorder::{BodySnapshot, MuscleSnapshot, TickSnapshot};
+use crate::timelines::{TICK_TIMELINE, load_factor_sequence};
 use crate::{RecordProblems, RecordTimelines, RerunRecording};
 
 /// Adds the record systems to the `Record` set.
@@ -178,7 +182,9 @@ fn record_statics(
     }
 }
 
-/// The per-tick record system for bodies, joints, COMs and statics (first run).
+/// The per-tick record system: logs the statics on its first run, then copies what the tick
+/// shows into a [`TickSnapshot`] for the [`Recorder`], which builds the rows (bodies, COMs,
+/// muscles, moment arms, the GRF) on its own thread.
 #[allow(clippy::too_many_arguments)]
 fn record_system(
     rec: Res<RerunRecording>,
@@ -190,13 +196,12 @@ fn record_system(
     joints: Query<(&Name, &Joint)>,
     names: Query<&Name>,
     muscle_data: muscles::MuscleData,
-    mut buffer: ResMut<RecordBuffer>,
+    mut recorder: ResMut<RecorderResource>,
     mut problems: ResMut<RecordProblems>,
     mut statics_done: Local<bool>,
-    mut com_labels: Local<Vec<(String, Text)>>,
+    mut coordinates: Local<Option<Arc<[String]>>>,
     // Runs on the thread that ticks the schedule, which is awake anyway: a system on a pool
-    // thread costs a wake-up of that thread per tick (in the benchmark the recording's extra
-    // cost fell from 1.8–2.0× to 0.9–1.6× the tick; docs/performance.md, "Recording").
+    // thread costs a wake-up of that thread per tick (docs/performance.md, "Recording").
     _on_the_ticking_thread: bevy_ecs::system::NonSendMarker,
 ) {
     let stream = rec.recording.stream();
@@ -212,20 +217,15 @@ fn record_system(
         );
         *statics_done = true;
     }
-    stamp(stream, tick.0, &timelines);
-    let mut at = Stamp::new(tick.0, &timelines);
     // The load factor solved this tick (a study combination's, or a load case's).
-    if let Some(lambda) = load_factor {
-        match load_factor_sequence(lambda.0) {
-            Ok(seq) => {
-                stream.set_time_sequence(LOAD_FACTOR_TIMELINE, seq);
-                at.set(TimelineName::from_static_str(LOAD_FACTOR_TIMELINE), seq);
-            }
-            Err(e) => problems.push(format!("tick {}: {e}", tick.0)),
+    let load_factor = load_factor.and_then(|lambda| match load_factor_sequence(lambda.0) {
+        Ok(seq) => Some(seq),
+        Err(e) => {
+            problems.push(format!("tick {}: {e}", tick.0));
+            None
         }
-    }
-    let mut com_names = Vec::new();
-    let mut segments = Vec::new();
+    });
+    let mut snapshot_bodies = Vec::with_capacity(bodies.iter().len());
     for (name, body, pose) in bodies.iter() {
         if !finite_pose(&pose.0) {
             problems.push(format!(
@@ -235,43 +235,40 @@ fn record_system(
             ));
             continue;
         }
-        push_transform(&mut buffer.row(&["world", name.as_str()], &at), &pose.0);
-        if body.0.mass > 0.0 && finite(body.0.com) {
-            com_names.push(name.as_str());
-            segments.push(SegmentMass {
+        snapshot_bodies.push(BodySnapshot {
+            name: name.as_str().to_owned(),
+            pose: pose.0,
+            segment: (body.0.mass > 0.0 && finite(body.0.com)).then_some(SegmentMass {
                 mass: body.0.mass,
                 com: body.0.com,
                 pose: pose.0,
-            });
-        }
+            }),
+        });
     }
-    // The labels change only when the bodies do.
-    if !com_labels
-        .iter()
-        .map(|(n, _)| n.as_str())
-        .eq(com_names.iter().copied())
-    {
-        *com_labels = com_names
-            .iter()
-            .map(|n| (n.to_string(), Text::from(format!("COM {n}"))))
-            .collect();
+    if coordinates.is_none() || model.as_ref().is_some_and(|m| m.is_changed()) {
+        *coordinates = Some(
+            model
+                .as_ref()
+                .map(|m| m.0.coordinates.iter().map(|c| c.name.clone()).collect())
+                .unwrap_or_default(),
+        );
     }
-    record_coms(&mut buffer, &at, &com_labels, &segments);
-    buffer.flush_due(&mut problems);
-    muscles::record_muscles(
-        &rec,
-        tick.0,
-        &timelines,
-        model.as_deref(),
-        &muscle_data,
-        &mut buffer,
-        &mut problems,
-    );
+    let snapshot = TickSnapshot {
+        tick: tick.0,
+        timelines: timelines.clone(),
+        load_factor,
+        bodies: snapshot_bodies,
+        muscles: muscle_data.snapshot(),
+        coordinates: coordinates.clone().unwrap_or_default(),
+        grf: muscle_data.grf(),
+        weight: model.map_or(0.0, |m| m.0.total_mass()) * rec.options.gravity,
+    };
+    recorder.0.record(snapshot);
 }
 
 /// Rows at `world/com/segments` (the segment COMs, labelled `labels[i].1`) and
 /// `world/com/whole_body` (the whole-body COM, when the total mass is positive): `Points3D`.
-fn record_coms(
+pub fn record_coms(
     buffer: &mut RecordBuffer,
     at: &Stamp,
     labels: &[(String, Text)],
@@ -447,60 +444,25 @@ mod muscles {
         >,
     }
 
-    /// Per tick: every muscle's path, wrap arcs, activation, length and (non-zero, virtual-work)
-    /// moment arms; the GRF arrow. Stamped with the tick and the extra timelines (not the load
-    /// factor, which only the bodies' part carries).
-    pub(crate) fn record_muscles(
-        rec: &RerunRecording,
-        tick: u64,
-        timelines: &RecordTimelines,
-        model: Option<&ModelResource>,
-        data: &MuscleData,
-        buffer: &mut RecordBuffer,
-        problems: &mut RecordProblems,
-    ) {
-        let stream = rec.recording.stream();
-        stamp(stream, tick, timelines);
-        let at = Stamp::new(tick, timelines);
-        let coordinates: Vec<&str> = model
-            .map(|m| m.0.coordinates.iter().map(|c| c.name.as_str()).collect())
-            .unwrap_or_default();
-        for (name, geometry, activation, arms) in data.muscles.iter() {
-            record_muscle(
-                buffer,
-                &at,
-                name.as_str(),
-                &geometry.points,
-                &geometry.arcs,
-                geometry.length,
-                activation.map(|a| a.0),
-                problems,
-            );
-            if let Some(arms) = arms {
-                record_moment_arms(buffer, &at, name.as_str(), &coordinates, &arms.virtual_work);
-            }
+    impl MuscleData<'_, '_> {
+        /// Every muscle's path, wrap arcs, length, activation and virtual-work moment arms.
+        pub(crate) fn snapshot(&self) -> Vec<MuscleSnapshot> {
+            self.muscles
+                .iter()
+                .map(|(name, geometry, activation, arms)| MuscleSnapshot {
+                    name: name.as_str().to_owned(),
+                    points: geometry.points.clone(),
+                    arcs: geometry.arcs.clone(),
+                    length: geometry.length,
+                    activation: activation.map(|a| a.0),
+                    moment_arms: arms.map(|a| a.virtual_work.clone()),
+                })
+                .collect()
         }
-        buffer.flush_due(problems);
-        if let Some(grf) = &data.grf {
-            if !(finite(grf.point) && finite(grf.force)) {
-                problems.push(format!(
-                    "tick {tick}: the ground reaction force is not finite"
-                ));
-                return;
-            }
-            let weight = model.map_or(0.0, |m| m.0.total_mass()) * rec.options.gravity;
-            let per_newton = if weight > 0.0 {
-                rec.options.grf_metres_per_body_weight / weight
-            } else {
-                1e-3
-            };
-            log(
-                stream,
-                path(&["world", "grf"]),
-                &grf_archetype(grf.point, grf.force, per_newton, weight),
-                false,
-                problems,
-            );
+
+        /// The GRF's point of application and force, when the resource exists.
+        pub(crate) fn grf(&self) -> Option<(DVec3, DVec3)> {
+            self.grf.as_ref().map(|g| (g.point, g.force))
         }
     }
 }
