@@ -21,9 +21,11 @@
 //! | `legend/activation` | `TextDocument` | static |
 //! | `world/<body>/build/…` | fitted vertices, primitives and frames of the build steps ([`build`]) | static, when `paleomech run` builds |
 //!
-//! What never changes is logged once, statically. The per-tick rows go through the
-//! [`RecordBuffer`] resource ([`columns`]): one row per entity per tick, with the components a
-//! `log` call per archetype would record, sent as one chunk per entity when the buffer flushes.
+//! What never changes is logged once, statically. Each tick the record system copies what the
+//! tick shows into a snapshot for the [`Recorder`] ([`recorder`]), whose thread builds the rows
+//! in a [`RecordBuffer`] ([`columns`]): one row per entity per tick, with the components a `log`
+//! call per archetype would record, sent as one chunk per entity when the buffer flushes. Files
+//! are written uncompressed by [`rrd_file`].
 //!
 //! Timelines: `tick` (sequence, the `Tick` resource), `load_factor_milli` (λ × 1000, see
 //! [`record_load_factor`]) and one per swept coordinate (see [`sweep_timeline`]).
@@ -201,9 +203,9 @@ pub struct RecordingSummary {
     pub problems: Vec<String>,
 }
 
-/// Ends the recording of `sim`: sends the [`RecordBuffer`]'s rows, removes the
-/// [`RerunRecording`] resource, flushes, closes the sink and renames a file sink's temporary file
-/// to its final name. Returns `Ok` with no path when the sim has no recording (e.g.
+/// Ends the recording of `sim`: waits for the [`Recorder`] to record every tick and send its
+/// rows, removes the [`RerunRecording`] resource, flushes, closes the sink and renames a file
+/// sink's temporary file to its final name. Returns `Ok` with no path when the sim has no recording (e.g.
 /// `--no-recording`).
 pub fn finish_recording(sim: &mut Sim) -> Result<RecordingSummary, RecordError> {
     let mut problems = sim

@@ -1,6 +1,6 @@
-//! The record systems (thin: gather components, call the pure helpers, record) and the row and
-//! archetype builders they use, which take plain glam data (m, N) and can also be called outside
-//! the tick. What never changes is logged once, statically; per-tick data goes into the
+//! The record system (thin: logs the statics once, copies the tick into a snapshot for the
+//! [`crate::Recorder`]) and the row and archetype builders the recorder uses, which take plain
+//! glam data (m, N) and can also be called outside the tick. Per-tick data goes into the
 //! [`RecordBuffer`]'s columns, one row per entity per tick.
 
 use bevy_ecs::name::Name;
