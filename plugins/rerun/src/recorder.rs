@@ -91,6 +91,16 @@ struct State {
 }
 
 impl State {
+    fn new(stream: RecordingStream, buffer: RecordBuffer, options: RecordOptions) -> State {
+        State {
+            stream,
+            options,
+            buffer,
+            problems: RecordProblems::default(),
+            com_labels: Vec::new(),
+        }
+    }
+
     /// The rows of one tick (the record system's former body, COM, muscle and GRF parts).
     fn record(&mut self, snap: &TickSnapshot) {
         let State {
@@ -197,13 +207,7 @@ impl Recorder {
         buffer: RecordBuffer,
         options: RecordOptions,
     ) -> Recorder {
-        let state = State {
-            stream,
-            options,
-            buffer,
-            problems: RecordProblems::default(),
-            com_labels: Vec::new(),
-        };
+        let state = State::new(stream, buffer, options);
         let (tx, rx) = sync_channel(QUEUE);
         let state = Arc::new(std::sync::Mutex::new(Some(state)));
         let for_thread = Arc::clone(&state);
@@ -231,13 +235,9 @@ impl Recorder {
         buffer: RecordBuffer,
         options: RecordOptions,
     ) -> Recorder {
-        Recorder(Mode::Inline(Some(Box::new(State {
-            stream,
-            options,
-            buffer,
-            problems: RecordProblems::default(),
-            com_labels: Vec::new(),
-        }))))
+        Recorder(Mode::Inline(Some(Box::new(State::new(
+            stream, buffer, options,
+        )))))
     }
 
     /// Records `snap` (queues it for the thread, which may wait while the queue is full).

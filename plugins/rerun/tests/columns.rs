@@ -208,3 +208,71 @@ fn columns_hold_what_row_by_row_logging_holds() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The recorder's fallback (recording on the calling thread, used when its thread cannot start)
+/// writes the same content as its thread.
+#[test]
+fn the_inline_recorder_records_what_the_recorder_thread_records() {
+    use paleomech_rerun::recorder::{BodySnapshot, MuscleSnapshot, TickSnapshot};
+    use paleomech_rerun::{RecordBuffer, RecordOptions, RecordTimelines, Recorder, Recording};
+    let dir = std::env::temp_dir().join(format!("paleomech-rerun-inline-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let snapshots: Vec<TickSnapshot> = (0..6u64)
+        .map(|tick| {
+            let t = tick as f64;
+            let pose = glam::DAffine3::from_rotation_z(0.1 * t)
+                * glam::DAffine3::from_translation(DVec3::new(0.0, 0.5, 0.0));
+            TickSnapshot {
+                tick,
+                timelines: RecordTimelines::default(),
+                load_factor: (tick % 2 == 0).then_some(1000 + tick as i64),
+                bodies: vec![BodySnapshot {
+                    name: "bone".into(),
+                    pose,
+                    segment: Some(SegmentMass {
+                        mass: 2.0,
+                        com: DVec3::new(0.0, -0.1, 0.0),
+                        pose,
+                    }),
+                }],
+                muscles: vec![MuscleSnapshot {
+                    name: "flexor".into(),
+                    points: vec![DVec3::ZERO, DVec3::new(0.01 * t, 0.2, 0.0)],
+                    arcs: vec![vec![DVec3::X, DVec3::Y, DVec3::new(0.0, 0.1 * t, 1.0)]],
+                    length: 0.2 + 0.01 * t,
+                    activation: Some(if tick < 3 { 0.75 } else { 0.2 }),
+                    moment_arms: Some(vec![0.01 * t, 0.0]),
+                }],
+                coordinates: vec!["hinge".to_string(), "other".to_string()].into(),
+                grf: Some((DVec3::ZERO, DVec3::new(0.0, 19.62, 0.0))),
+                weight: 19.62,
+            }
+        })
+        .collect();
+    let record = |name: &str, threaded: bool| {
+        let file = dir.join(name);
+        let recording = Recording::open(&RecordingSink::File(file.clone()), "paleomech")
+            .unwrap()
+            .unwrap();
+        let stream = recording.stream().clone();
+        let buffer = RecordBuffer::new(stream.clone(), None);
+        let options = RecordOptions::default();
+        let mut recorder = if threaded {
+            Recorder::start(stream, buffer, options)
+        } else {
+            Recorder::inline(stream, buffer, options)
+        };
+        for s in &snapshots {
+            recorder.record(s.clone());
+        }
+        assert!(recorder.finish().0.is_empty());
+        recording.finish().unwrap();
+        digest::digest(&file).unwrap().0
+    };
+    let threaded = record("thread.rrd", true);
+    let inline = record("inline.rrd", false);
+    assert!(threaded.keys().any(|(e, _, _)| e.contains("moment_arm")));
+    assert!(threaded.keys().any(|(e, _, _)| e == "/world/grf"));
+    assert_eq!(threaded, inline);
+    let _ = std::fs::remove_dir_all(&dir);
+}
