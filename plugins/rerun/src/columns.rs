@@ -116,14 +116,21 @@ trait AnyColumn: Send + Sync + 'static {
     fn finish(&mut self) -> SerializationResult<SerializedComponentColumn>;
 }
 
-impl<C: Loggable + Clone + Send + Sync + 'static> AnyColumn for Column<C> {
-    fn descriptor(&self) -> &ComponentDescriptor {
-        &self.descriptor
-    }
+/// The two accessors every column has the same way (its `descriptor` field, itself as `Any`).
+macro_rules! column_accessors {
+    () => {
+        fn descriptor(&self) -> &ComponentDescriptor {
+            &self.descriptor
+        }
 
-    fn as_any(&mut self) -> &mut dyn Any {
-        self
-    }
+        fn as_any(&mut self) -> &mut dyn Any {
+            self
+        }
+    };
+}
+
+impl<C: Loggable + Clone + Send + Sync + 'static> AnyColumn for Column<C> {
+    column_accessors!();
 
     fn split_last(&mut self) -> Box<dyn AnyColumn> {
         let n = self.lengths.pop().unwrap_or(0);
@@ -144,13 +151,7 @@ impl<C: Loggable + Clone + Send + Sync + 'static> AnyColumn for Column<C> {
 }
 
 impl<C: Flat> AnyColumn for FlatColumn<C> {
-    fn descriptor(&self) -> &ComponentDescriptor {
-        &self.descriptor
-    }
-
-    fn as_any(&mut self) -> &mut dyn Any {
-        self
-    }
+    column_accessors!();
 
     fn split_last(&mut self) -> Box<dyn AnyColumn> {
         let n = self.lengths.pop().unwrap_or(0);
@@ -170,13 +171,7 @@ impl<C: Flat> AnyColumn for FlatColumn<C> {
 }
 
 impl AnyColumn for StripColumn {
-    fn descriptor(&self) -> &ComponentDescriptor {
-        &self.descriptor
-    }
-
-    fn as_any(&mut self) -> &mut dyn Any {
-        self
-    }
+    column_accessors!();
 
     fn split_last(&mut self) -> Box<dyn AnyColumn> {
         let n = self.lengths.pop().unwrap_or(0);
