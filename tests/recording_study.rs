@@ -10,6 +10,7 @@ use std::path::Path;
 use std::process::Command;
 
 use re_sdk::log::{Chunk, LogMsg};
+use re_sdk_types::archetypes::Scalars;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -178,4 +179,53 @@ fn an_unwritable_recording_folder_fails_before_the_analysis() {
     assert_eq!(o.status.code(), Some(1));
     assert!(!String::from_utf8_lossy(&o.stdout).contains("GRF (BW)"));
     assert!(String::from_utf8_lossy(&o.stderr).contains("HOST:PORT"));
+}
+
+/// `run --compress-recording` writes the same entities and values, lz4-compressed (smaller).
+#[test]
+fn a_compressed_recording_holds_the_same_and_is_smaller() {
+    let base = std::env::temp_dir().join(format!("paleomech-rec-lz4-{}", std::process::id()));
+    let run = |dir: &str, extra: &[&str]| {
+        let out = base.join(dir);
+        let mut args = vec![
+            "run",
+            "scenes/examples/minimal_study",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_paleomech"))
+            .args(&args)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out.join("recording.rrd")
+    };
+    let (plain, lz4) = (run("plain", &[]), run("lz4", &["--compress-recording"]));
+    let size = |p: &Path| std::fs::metadata(p).unwrap().len();
+    assert!(
+        size(&lz4) < size(&plain),
+        "{} vs {}",
+        size(&lz4),
+        size(&plain)
+    );
+    // Per entity: the number of rows and the scalar values logged (tick-stamped values are the
+    // same in both runs; row ids differ).
+    let summary = |p: &Path| -> BTreeMap<String, (usize, Vec<u64>)> {
+        let mut m: BTreeMap<String, (usize, Vec<u64>)> = BTreeMap::new();
+        for c in decode(p) {
+            let e = m.entry(c.entity_path().to_string()).or_default();
+            e.0 += c.num_rows();
+            for s in c.iter_slices::<f64>(Scalars::descriptor_scalars().component) {
+                e.1.extend(s.iter().map(|x| x.to_bits()));
+            }
+        }
+        for v in m.values_mut() {
+            v.1.sort_unstable();
+        }
+        m
+    };
+    assert_eq!(summary(&plain), summary(&lz4));
+    let _ = std::fs::remove_dir_all(&base);
 }

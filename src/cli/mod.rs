@@ -73,6 +73,10 @@ pub enum Command {
         /// Stream to a running Rerun viewer at HOST:PORT instead of a file.
         #[arg(long, value_name = "HOST:PORT")]
         connect: Option<String>,
+        /// Write recording.rrd lz4-compressed, as the Rerun SDK does (about half the size for
+        /// the default study, slower to write; by default it is written uncompressed).
+        #[arg(long, conflicts_with_all = ["no_recording", "spawn", "connect"])]
+        compress_recording: bool,
         /// The strength variant whose activations postures.svg shows (default: the one with the
         /// highest λ* in the first posture).
         #[arg(long, value_name = "NAME")]
@@ -144,6 +148,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             no_recording,
             spawn,
             connect,
+            compress_recording,
             figure_variant,
             timings,
         } => run::run(
@@ -153,6 +158,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 no_recording,
                 spawn,
                 connect,
+                compress: compress_recording,
             },
             figure_variant,
             timings,

@@ -21,6 +21,8 @@ pub struct RecordFlags {
     pub no_recording: bool,
     pub spawn: bool,
     pub connect: Option<String>,
+    /// lz4-compress a file recording.
+    pub compress: bool,
 }
 
 pub fn run(
@@ -58,12 +60,15 @@ pub fn run(
         )));
     }
     let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene)));
-    let recorder = record::open(RecordingSink::from_flags(
-        flags.no_recording,
-        flags.spawn,
-        flags.connect,
-        out.join("recording.rrd"),
-    ))?;
+    let recorder = record::open(
+        RecordingSink::from_flags(
+            flags.no_recording,
+            flags.spawn,
+            flags.connect,
+            out.join("recording.rrd"),
+        )
+        .compressed(flags.compress),
+    )?;
     // One pipeline: the same simulation shows the default pose (tick 0), then solves every study
     // combination in its own tick, recording each when a recorder is attached.
     let mut sim = Sim::new();

@@ -1,6 +1,7 @@
 //! The `.rrd` file sink of [`crate::RecordingSink::File`]: the SDK's own encoder (the same
 //! messages, header, footer and manifest as `RecordingStream::save`), run on a writer thread of
-//! its own, writing through a 1 MiB buffer and **without lz4 compression**.
+//! its own, writing through a 1 MiB buffer and **without lz4 compression** (with it for
+//! [`crate::RecordingSink::CompressedFile`], as the SDK's `FileSink` writes).
 //!
 //! Why not the SDK's `FileSink`: it always compresses, and in the recording benchmark lz4 was the
 //! largest single cost of a recording (about 70 % of the writer thread and a quarter of all the
@@ -63,15 +64,20 @@ pub struct RrdFileSink {
 }
 
 impl RrdFileSink {
-    /// Creates (truncates) `path` and starts its writer thread. Returns the sink and its status
-    /// (which stays readable after the sink is dropped). Errors: the file cannot be created, the
-    /// stream header cannot be written, or the thread cannot start.
-    pub fn create(path: &Path) -> Result<(RrdFileSink, WriterStatus), String> {
+    /// Creates (truncates) `path` and starts its writer thread; `compress`: lz4 every message.
+    /// Returns the sink and its status (which stays readable after the sink is dropped).
+    /// Errors: the file cannot be created, the stream header cannot be written, or the thread
+    /// cannot start.
+    pub fn create(path: &Path, compress: bool) -> Result<(RrdFileSink, WriterStatus), String> {
         let file =
             File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
         let encoder = Encoder::new_eager(
             re_build_info::CrateVersion::LOCAL,
-            EncodingOptions::PROTOBUF_UNCOMPRESSED,
+            if compress {
+                EncodingOptions::PROTOBUF_COMPRESSED
+            } else {
+                EncodingOptions::PROTOBUF_UNCOMPRESSED
+            },
             BufWriter::with_capacity(BUFFER, file),
         )
         .map_err(|e| format!("cannot start the .rrd stream in {}: {e}", path.display()))?;
@@ -215,31 +221,33 @@ mod tests {
     fn a_written_file_decodes_message_for_message() {
         let dir = std::env::temp_dir().join(format!("paleomech-rrd-file-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("ok.rrd");
-        let (sink, status) = RrdFileSink::create(&path).unwrap();
-        let stream = stream_into(sink);
-        for k in 0..5 {
-            stream.set_time_sequence("tick", k);
-            stream
-                .log("plots/x", &Scalars::single(k as f64 * 0.5))
-                .unwrap();
-        }
-        stream.flush_blocking().unwrap();
-        stream.disconnect();
-        status.result().unwrap();
-        let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
-        let mut values = Vec::new();
-        for msg in re_log_encoding::DecoderApp::decode_lazy(file) {
-            if let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() {
-                let chunk = re_sdk::log::Chunk::from_arrow_msg(&arrow).unwrap();
-                if chunk.entity_path().to_string() == "/plots/x" {
-                    for s in chunk.iter_slices::<f64>(Scalars::descriptor_scalars().component) {
-                        values.extend_from_slice(s);
+        for compress in [false, true] {
+            let path = dir.join(format!("ok-{compress}.rrd"));
+            let (sink, status) = RrdFileSink::create(&path, compress).unwrap();
+            let stream = stream_into(sink);
+            for k in 0..5 {
+                stream.set_time_sequence("tick", k);
+                stream
+                    .log("plots/x", &Scalars::single(k as f64 * 0.5))
+                    .unwrap();
+            }
+            stream.flush_blocking().unwrap();
+            stream.disconnect();
+            status.result().unwrap();
+            let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+            let mut values = Vec::new();
+            for msg in re_log_encoding::DecoderApp::decode_lazy(file) {
+                if let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() {
+                    let chunk = re_sdk::log::Chunk::from_arrow_msg(&arrow).unwrap();
+                    if chunk.entity_path().to_string() == "/plots/x" {
+                        for s in chunk.iter_slices::<f64>(Scalars::descriptor_scalars().component) {
+                            values.extend_from_slice(s);
+                        }
                     }
                 }
             }
+            assert_eq!(values, [0.0, 0.5, 1.0, 1.5, 2.0]);
         }
-        assert_eq!(values, [0.0, 0.5, 1.0, 1.5, 2.0]);
         let _ = std::fs::remove_dir_all(&dir);
     }
 
@@ -247,7 +255,7 @@ mod tests {
     #[test]
     fn a_full_disk_is_an_error_not_a_finished_recording() {
         // Every write to /dev/full fails with "no space left on device".
-        let (sink, status) = RrdFileSink::create(Path::new("/dev/full")).unwrap();
+        let (sink, status) = RrdFileSink::create(Path::new("/dev/full"), false).unwrap();
         let stream = stream_into(sink);
         stream.log("plots/x", &Scalars::single(1.0)).unwrap();
         let flushed = stream.flush_blocking();

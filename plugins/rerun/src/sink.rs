@@ -18,8 +18,11 @@ pub const DEFAULT_VIEWER_PORT: u16 = 9876;
 /// Where a recording is sent.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum RecordingSink {
-    /// Save an `.rrd` file at this path (written to a temporary name, renamed at the end).
+    /// Save an `.rrd` file at this path (written to a temporary name, renamed at the end),
+    /// uncompressed: faster to write, larger (see `rrd_file`).
     File(PathBuf),
+    /// As [`RecordingSink::File`], lz4-compressed as the Rerun SDK writes files: smaller, slower.
+    CompressedFile(PathBuf),
     /// Spawn a Rerun viewer (the `rerun` binary on `PATH`) and stream to it.
     Spawn,
     /// Stream to a running viewer at this address: `HOST:PORT` (e.g. `127.0.0.1:9876`) or a full
@@ -47,6 +50,14 @@ impl RecordingSink {
             RecordingSink::Spawn
         } else {
             RecordingSink::File(default_file)
+        }
+    }
+
+    /// This sink, with a file sink compressed when `compress` (other sinks unchanged).
+    pub fn compressed(self, compress: bool) -> RecordingSink {
+        match self {
+            RecordingSink::File(path) if compress => RecordingSink::CompressedFile(path),
+            other => other,
         }
     }
 }
@@ -190,11 +201,12 @@ impl Recording {
         };
         let (stream, pending, description) = match sink {
             RecordingSink::None => return Ok(None),
-            RecordingSink::File(path) => {
+            RecordingSink::File(path) | RecordingSink::CompressedFile(path) => {
+                let compress = matches!(sink, RecordingSink::CompressedFile(_));
                 let mut pending = prepare_file(path)?;
                 let what = format!("file {}", path.display());
                 let (sink, status) =
-                    RrdFileSink::create(&pending.temporary).map_err(|message| {
+                    RrdFileSink::create(&pending.temporary, compress).map_err(|message| {
                         let _ = std::fs::remove_file(&pending.temporary);
                         RecordError::Flush {
                             what: what.clone(),
